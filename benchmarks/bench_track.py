@@ -155,7 +155,10 @@ def marker_scene(variant: Variant, marker_mm: float) -> Scene:
             reflectance, (marker_mm, marker_mm), options.occlusion, options.occlusion_angle_deg
         )
         bounds = (-margin, -margin, marker_mm + margin, marker_mm + margin)
-        image = render_plane(variant.camera, pose, pattern, bounds, options.supersample)
+        image = render_plane(
+            variant.camera, pose, pattern, bounds, options.supersample,
+            edge_supersample=options.edge_supersample,
+        )  # fmt: skip
         return degrade(image, options, rng)
 
     return Scene(render)

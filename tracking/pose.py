@@ -7,10 +7,10 @@ Per frame, cheapest first:
 3. full: `detectBoard` on the whole frame.
 The corners give a pose by IPPE (of its two planar solutions the one that reprojects
 better, ties broken by closeness to the last or nominal pose) and Levenberg-Marquardt.
-Dense refinement then aligns a rendered template of the board with the image (ECC,
-homography) over the part of the board known to be unoccluded, which uses every edge pixel
-instead of a few corners. A frame is valid only with enough well-spread corners, a small
-reprojection error and a pose near the nominal one; an invalid frame carries no pose.
+Dense refinement (`tracking.dense`) then fits the pose to the image pixels themselves over
+the part of the board known to be unoccluded, which uses every edge pixel instead of a few
+corners. A frame is valid only with enough well-spread corners, a small reprojection error
+and a pose near the nominal one; an invalid frame carries no pose.
 """
 
 from __future__ import annotations
@@ -21,14 +21,13 @@ import cv2
 import numpy as np
 
 from tracking.board import board_pattern, chessboard_corners, make_board
+from tracking.dense import DenseRefiner
 from tracking.geometry import invert, make_transform, rotation_angle_deg
-from tracking.render import project, sample_pattern
+from tracking.render import project
 from tracking.variant import Variant
 
 IDENTITY = np.eye(4)
 SUBPIX_CRITERIA = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 30, 0.001)
-ECC_CRITERIA = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 12, 1e-4)
-ECC_FILTER = 1  # no extra Gaussian: it biased the fit on the rendered benchmark
 
 
 @dataclass(frozen=True)
@@ -45,7 +44,8 @@ class TrackerSettings:
     roi_max_age: int = 30  # ... still worth a search near it
     track_corners: bool = True
     dense_refinement: bool = True
-    template_px_per_mm: float = 4.0
+    template_px_per_mm: float = 16.0  # the blurred print must be smooth at this sampling
+    dense_iterations: int = 6
     max_dense_disagreement_px: float = 0.5  # RMS, dense pose against the corners
     image_blur_px: float = 0.8  # optical blur (Gaussian sigma) the template is matched to
 
@@ -88,8 +88,13 @@ class PoseEstimator:
         self._quadrant_sign = _quadrant_signs(variant)
         self._probe_offsets = _probe_offsets(variant.board)
         self._dense = (
-            _DenseAligner(variant, self.settings) if self.settings.dense_refinement else None
-        )
+            DenseRefiner(
+                variant, self.settings.template_px_per_mm, self.settings.image_blur_px,
+                self.settings.dense_iterations, self._probe_offsets,
+            )
+            if self.settings.dense_refinement
+            else None
+        )  # fmt: skip
 
     def estimate(self, image: np.ndarray | None) -> PoseResult:
         """Pose of the tag in `image` (grey or BGR uint8 of the camera's size)."""
@@ -276,196 +281,12 @@ class PoseEstimator:
         )
 
 
-class _DenseAligner:
-    """ECC alignment (homography) of a rendered board template with the image.
-
-    With the whole board seen, the whole template is compared. With part of it hidden, only
-    the cells inside the hull of the seen corners' quadrant probes are (a straight-edged
-    occluder that misses every probe misses their hull). Cell borders run through flat print
-    (the middle of a marker's black border ring, or inside a black square): a mask border
-    across an edge would cut it in half and pull the fit towards its kept side. The pose is
-    then constrained only at points inside the compared region, since a homography fitted
-    to part of the board extrapolates badly.
-    """
-
-    def __init__(self, variant: Variant, settings: TrackerSettings):
-        spec = variant.board
-        self.camera = variant.camera
-        self.px_per_mm = settings.template_px_per_mm
-        margin = 0.25 * spec.square_mm  # a strip of the printed white margin around the squares
-        shape = (int(round((spec.height_mm + 2 * margin) * self.px_per_mm)),
-                 int(round((spec.width_mm + 2 * margin) * self.px_per_mm)))  # fmt: skip
-        reflectance = board_pattern(spec).reflectance
-        texture = sample_pattern(reflectance, (-margin, -margin), shape, self.px_per_mm)
-        self.template = _blurred_like_image(texture, variant, settings)
-        # Template pixel -> tag plane (mm); pixel centres are at integer template coordinates.
-        scale, offset = 1.0 / self.px_per_mm, 0.5 / self.px_per_mm - margin
-        self.template_to_tag = np.array([[scale, 0, offset], [0, scale, offset], [0, 0, 1.0]])
-        height, width = shape
-        self.template_outline = _apply_homography(
-            self.template_to_tag, np.array([[0, 0], [width, 0], [width, height], [0, height]])
-        )
-        self.virtual_points = _virtual_points(spec)
-        self.cells = _flat_bordered_cells(spec)
-        self.full_mask = np.full(self.template.shape, 255, np.uint8)
-        self._crop_mask = np.zeros((0, 0), np.uint8)
-        self.probe_offsets = _probe_offsets(spec)
-        self.corners = chessboard_corners(spec)[:, :2]
-        self.undistort_maps = (
-            cv2.initUndistortRectifyMap(
-                self.camera.camera_matrix, self.camera.dist_coeffs, None, self.camera.camera_matrix,
-                (self.camera.width, self.camera.height), cv2.CV_32FC1,
-            )
-            if self.camera.has_distortion
-            else None
-        )  # fmt: skip
-
-    def refine(
-        self, gray: np.ndarray, camera_T_tag: np.ndarray, ids: np.ndarray
-    ) -> np.ndarray | None:
-        """Refined pose from the image, given the ids of the corners seen; None if it fails."""
-        tag_to_image = self.camera.camera_matrix @ camera_T_tag[:3][:, [0, 1, 3]]
-        whole = len(ids) == len(self.corners)
-        region = self.template_outline if whole else self._seen_cells(ids)
-        if region is None:
-            return None
-        outline = _apply_homography(tag_to_image, region.reshape(-1, 2))
-        c0, r0 = np.maximum(np.floor(outline.min(axis=0)).astype(int) - 3, 0)
-        c1, r1 = np.minimum(
-            np.ceil(outline.max(axis=0)).astype(int) + 4, [self.camera.width, self.camera.height]
-        )
-        if c1 - c0 < 8 or r1 - r0 < 8:
-            return None
-        crop = self._undistorted_crop(gray, (c0, c1, r0, r1))
-        shift = np.array([[1.0, 0, -c0], [0, 1, -r0], [0, 0, 1]])
-        warp = shift @ tag_to_image @ self.template_to_tag
-        warp /= warp[2, 2]
-        try:
-            # The mask lives on the template: an input mask would be multiplied into the
-            # image before warping and its border would become a false edge.
-            _, warp = cv2.findTransformECCWithMask(
-                self.template, crop, self.full_mask if whole else self._template_mask(region),
-                self.crop_mask(crop.shape), warp.astype(np.float32), cv2.MOTION_HOMOGRAPHY,
-                ECC_CRITERIA, ECC_FILTER,
-            )  # fmt: skip
-        except cv2.error:
-            return None  # did not converge (blurred or washed out beyond use)
-        refined = np.linalg.inv(shift) @ warp.astype(float) @ np.linalg.inv(self.template_to_tag)
-        points = self.virtual_points if whole else _unique_points(region)
-        return self._pose_from_homography(refined, points, camera_T_tag)
-
-    def _template_mask(self, cells: np.ndarray) -> np.ndarray:
-        tag_to_template = np.linalg.inv(self.template_to_tag)
-        polygons = _apply_homography(tag_to_template, cells.reshape(-1, 2)).reshape(-1, 4, 2)
-        mask = np.zeros(self.template.shape, np.uint8)
-        cv2.fillPoly(mask, list(np.rint(polygons * 16).astype(np.int32)), 255, cv2.LINE_8, 4)
-        return mask
-
-    def crop_mask(self, shape: tuple[int, int]) -> np.ndarray:
-        if self._crop_mask.shape != shape:
-            self._crop_mask = np.full(shape, 255, np.uint8)
-        return self._crop_mask
-
-    def _seen_cells(self, ids: np.ndarray) -> np.ndarray | None:
-        """(n, 4, 2) cells (mm) inside the hull of the seen corners' probes, or None."""
-        probes = (self.corners[ids][:, None, :] + self.probe_offsets).reshape(-1, 2)
-        hull = cv2.convexHull(probes.astype(np.float32)).reshape(-1, 2).astype(float)
-        inside = np.all(_inside_convex(hull, self.cells.reshape(-1, 2)).reshape(-1, 4), axis=1)
-        return self.cells[inside] if inside.any() else None
-
-    def _undistorted_crop(self, gray: np.ndarray, box: tuple[int, int, int, int]) -> np.ndarray:
-        c0, c1, r0, r1 = box
-        if self.undistort_maps is None:
-            return gray[r0:r1, c0:c1].astype(np.float32)
-        map_x, map_y = (m[r0:r1, c0:c1] for m in self.undistort_maps)
-        return cv2.remap(gray, map_x, map_y, cv2.INTER_LINEAR).astype(np.float32)
-
-    def _pose_from_homography(
-        self, tag_to_image: np.ndarray, points: np.ndarray, seed: np.ndarray
-    ) -> np.ndarray:
-        """The rigid pose that best explains the refined homography (undistorted pixels)."""
-        image = _apply_homography(tag_to_image, points[:, :2])
-        objects = np.column_stack([points[:, :2], np.zeros(len(points))])
-        rvec, tvec = _rvec_tvec(seed)
-        rvec, tvec = cv2.solvePnPRefineLM(
-            objects, image, self.camera.camera_matrix, None, rvec, tvec
-        )
-        return _transform(rvec, tvec)
-
-
-def _blurred_like_image(
-    texture: np.ndarray, variant: Variant, settings: TrackerSettings
-) -> np.ndarray:
-    """The template as the camera sees the print: a mismatch in edge blur between template
-    and image biases the alignment (measured: 0.012 deg of tilt with a sharp template).
-
-    Image blur = optics plus the pixel's own box (variance 1/12 px^2), scaled into template
-    pixels at the nominal distance, minus the box the template already has.
-    """
-    spec = variant.board
-    corners = project(
-        variant.camera, variant.camera_T_tag_rest, np.array([[0, 0, 0], [spec.width_mm, 0, 0]])
-    )
-    image_px_per_mm = np.linalg.norm(corners[1] - corners[0]) / spec.width_mm
-    scale = settings.template_px_per_mm / image_px_per_mm
-    variance = (settings.image_blur_px**2 + 1.0 / 12.0) * scale**2 - 1.0 / 12.0
-    template = (255.0 * texture).astype(np.float32)
-    return cv2.GaussianBlur(template, (0, 0), np.sqrt(variance)) if variance > 1e-4 else template
-
-
-def _flat_bordered_cells(spec) -> np.ndarray:
-    """(n, 4, 2) cells tiling the board whose borders all run through flat print.
-
-    Borders sit at k * square +- inset, with the inset reaching the middle of a marker's
-    black border ring; inside a black square every line is flat.
-    """
-    border_cell = spec.marker_mm / (_marker_bits(spec) + 2)
-    inset = (spec.square_mm - spec.marker_mm) / 2.0 + border_cell / 2.0
-
-    def cuts(squares: int) -> np.ndarray:
-        grid = np.arange(squares + 1) * spec.square_mm
-        return np.sort(np.concatenate([grid - inset, grid + inset]))
-
-    xs, ys = cuts(spec.squares_x), cuts(spec.squares_y)
-    cells = [
-        [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
-        for y0, y1 in zip(ys[:-1], ys[1:], strict=True)
-        for x0, x1 in zip(xs[:-1], xs[1:], strict=True)
-    ]
-    return np.array(cells, dtype=float)
-
-
-def _marker_bits(spec) -> int:
-    return make_board(spec).getDictionary().markerSize
-
-
 def _probe_offsets(spec) -> np.ndarray:
     """Where the quadrant test samples around a corner (mm): in the white strips, half a
     square out along both board axes."""
     near, far = (spec.square_mm - spec.marker_mm) / 4.0, spec.square_mm / 2.0
     signs = np.array([[1, 1], [-1, -1], [1, -1], [-1, 1]], dtype=float)
     return np.concatenate([signs * [near, far], signs * [far, near]])
-
-
-def _inside_convex(polygon: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """True for points inside or on a convex polygon (vertices in either winding order)."""
-    edges = np.roll(polygon, -1, axis=0) - polygon
-    offsets = points[:, None, :] - polygon[None, :, :]
-    cross = edges[None, :, 0] * offsets[:, :, 1] - edges[None, :, 1] * offsets[:, :, 0]
-    tolerance = 1e-9
-    return np.all(cross >= -tolerance, axis=1) | np.all(cross <= tolerance, axis=1)
-
-
-def _unique_points(cells: np.ndarray) -> np.ndarray:
-    return np.unique(np.round(cells.reshape(-1, 2), 9), axis=0)
-
-
-def _virtual_points(spec) -> np.ndarray:
-    """Grid of all square vertices: where a homography is turned back into pose constraints."""
-    xs = np.arange(spec.squares_x + 1) * spec.square_mm
-    ys = np.arange(spec.squares_y + 1) * spec.square_mm
-    gx, gy = np.meshgrid(xs, ys)
-    return np.stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)], axis=1)
 
 
 def _quadrant_signs(variant: Variant) -> np.ndarray:
@@ -475,11 +296,6 @@ def _quadrant_signs(variant: Variant) -> np.ndarray:
     corners = chessboard_corners(spec)
     probe = corners[:, :2] + (spec.square_mm - spec.marker_mm) / 4.0  # in the white strip
     return np.where(pattern.reflectance(probe[:, 0], probe[:, 1]) < 0.5, 1.0, -1.0)
-
-
-def _apply_homography(homography: np.ndarray, points: np.ndarray) -> np.ndarray:
-    mapped = homography @ np.vstack([points.T, np.ones(len(points))])
-    return (mapped[:2] / mapped[2]).T
 
 
 def _bilinear(gray: np.ndarray, points: np.ndarray) -> np.ndarray:

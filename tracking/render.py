@@ -31,6 +31,9 @@ class RenderOptions:
     """Image degradations. Units: pixels, grey levels (0..255), fractions."""
 
     supersample: int = 4
+    # Pixels an edge crosses are sampled again this finely (0: not): a face-on edge is
+    # quantised to 1 / n^2 px, and the tilt of a small tag hangs on thousandths of a pixel.
+    edge_supersample: int = 0
     blur_px: float = 0.0  # Gaussian sigma, optics
     motion_blur_px: float = 0.0  # length of a linear motion streak
     motion_angle_deg: float = 0.0
@@ -122,6 +125,7 @@ def render_plane(
     bounds_mm: tuple[float, float, float, float],
     supersample: int = 4,
     background: float = BACKGROUND_LEVEL,
+    edge_supersample: int = 0,
 ) -> np.ndarray:
     """Float reflectance image of a planar pattern, area-sampled; `background` outside bounds."""
     image = np.full((camera.height, camera.width), background)
@@ -129,16 +133,17 @@ def render_plane(
     if box is None:
         return image
     c0, c1, r0, r1 = box
-    offset_u, offset_v = _sample_offsets(supersample)
-    uu = np.arange(c0, c1)[None, :, None] + offset_u
-    vv = np.arange(r0, r1)[:, None, None] + offset_v
-    uu, vv = np.broadcast_arrays(uu, vv)
-    x, y = _plane_points_of_pixels(camera, camera_T_plane, uu, vv)
     x0, y0, x1, y1 = bounds_mm
-    inside = (x >= x0) & (x < x1) & (y >= y0) & (y < y1)
-    samples = np.full(x.shape, background)
-    samples[inside] = reflectance(x[inside], y[inside])
-    image[r0:r1, c0:c1] = samples.mean(axis=2)
+
+    def samples(cols: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        x, y = _plane_points_of_pixels(camera, camera_T_plane, cols, rows)
+        inside = (x >= x0) & (x < x1) & (y >= y0) & (y < y1)
+        values = np.full(x.shape, background)
+        values[inside] = reflectance(x[inside], y[inside])
+        return values
+
+    image[r0:r1, c0:c1] = _area_means(samples, (r1 - r0, c1 - c0), (c0, r0), supersample,
+                                      edge_supersample)  # fmt: skip
     return image
 
 
@@ -148,17 +153,43 @@ def sample_pattern(
     shape_px: tuple[int, int],
     px_per_mm: float,
     supersample: int = 4,
+    edge_supersample: int = 0,
 ) -> np.ndarray:
     """Area-sampled image of a plane pattern on a regular grid (a texture, not a camera view).
 
     Pixel (col, row) covers [origin + col / px_per_mm, origin + (col + 1) / px_per_mm] in x.
     """
+
+    def samples(cols: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        return reflectance(origin_mm[0] + (cols + 0.5) / px_per_mm,
+                           origin_mm[1] + (rows + 0.5) / px_per_mm)  # fmt: skip
+
+    return _area_means(samples, shape_px, (0, 0), supersample, edge_supersample)
+
+
+def _area_means(
+    samples: Callable[[np.ndarray, np.ndarray], np.ndarray],
+    shape: tuple[int, int],
+    first_pixel: tuple[int, int],
+    supersample: int,
+    edge_supersample: int,
+) -> np.ndarray:
+    """(rows, cols) pixel means of samples(cols, rows) taken at sub-pixel positions.
+
+    With `edge_supersample`, the pixels whose samples disagree (an edge crosses them) are
+    averaged again over edge_supersample**2 samples; flat pixels are exact already.
+    """
+    rows, cols = np.mgrid[0 : shape[0], 0 : shape[1]]
+    cols, rows = cols.ravel() + first_pixel[0], rows.ravel() + first_pixel[1]
     offset_u, offset_v = _sample_offsets(supersample)
-    height, width = shape_px
-    x = origin_mm[0] + (np.arange(width)[None, :, None] + 0.5 + offset_u) / px_per_mm
-    y = origin_mm[1] + (np.arange(height)[:, None, None] + 0.5 + offset_v) / px_per_mm
-    x, y = np.broadcast_arrays(x, y)
-    return reflectance(x.ravel(), y.ravel()).reshape(x.shape).mean(axis=2)
+    coarse = samples(cols[:, None] + offset_u, rows[:, None] + offset_v)
+    means = coarse.mean(axis=1)
+    if edge_supersample > supersample:
+        mixed = coarse.max(axis=1) > coarse.min(axis=1)
+        offset_u, offset_v = _sample_offsets(edge_supersample)
+        fine = samples(cols[mixed, None] + offset_u, rows[mixed, None] + offset_v)
+        means[mixed] = fine.mean(axis=1)
+    return means.reshape(shape)
 
 
 def with_occluder(
@@ -231,5 +262,8 @@ def render_tag(
         board_pattern(spec).reflectance, (spec.width_mm, spec.height_mm), options.occlusion,
         options.occlusion_angle_deg,
     )  # fmt: skip
-    reflectance = render_plane(camera, camera_T_tag, pattern, bounds, options.supersample)
+    reflectance = render_plane(
+        camera, camera_T_tag, pattern, bounds, options.supersample,
+        edge_supersample=options.edge_supersample,
+    )  # fmt: skip
     return degrade(reflectance, options, rng if rng is not None else np.random.default_rng(0))
