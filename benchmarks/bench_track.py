@@ -17,6 +17,7 @@ Ouyang et al. 2020; the OpenCV baseline is `detectBoard` on the full frame + IPP
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import sys
 import time
 from collections.abc import Callable
@@ -42,12 +43,14 @@ from tracking.render import (  # noqa: E402
 )
 from tracking.variant import Variant, load_variant  # noqa: E402
 
-# 36 samples per pixel: a square-on board has all edges of a grid line at one sub-pixel
-# phase, and 16 samples would quantise them into a false scale error of the renderer.
-BASE = RenderOptions(blur_px=0.8, noise_sigma=2.0, supersample=6)
+# A square-on board has all edges of a grid line at one sub-pixel phase: 36 samples per
+# pixel would quantise them to 1/36 px, a false tilt of the renderer larger than the 0.01
+# deg asked for, so the pixels an edge crosses get 24 x 24 samples.
+BASE = RenderOptions(blur_px=0.8, noise_sigma=2.0, supersample=6, edge_supersample=24)
 AXES = ("dx mm", "dy mm", "dz mm", "rx deg", "ry deg", "rz deg")
 STEPS = (2.0, 2.0, 2.0, 3.0, 3.0, 3.0)
 FRAMES_PER_STEP = 10
+RENDER_CHUNK = 20
 
 Pose = Callable[[np.ndarray], np.ndarray | None]  # image -> camera_T_tag, or None if lost
 
@@ -220,21 +223,57 @@ def robustness_conditions(
         deformations.append(rng.uniform(-1, 1, 6) * np.array(STEPS))
         options.append(
             RenderOptions(
-                blur_px=0.8, noise_sigma=2.0, supersample=6, occlusion=0.4, occlusion_angle_deg=rng.uniform(0, 360),
+                blur_px=0.8, noise_sigma=2.0, supersample=6, edge_supersample=24, occlusion=0.4,
+                occlusion_angle_deg=rng.uniform(0, 360),
                 motion_blur_px=3.0, motion_angle_deg=rng.uniform(0, 180), brightness=rng.choice([0.7, 1.3]),
             )
         )  # fmt: skip
     return deformations, options
 
 
-def evaluate(name, variant, pipeline_factory, scene, frames, report):
-    rest_images = render_sequence(scene, variant, [np.zeros(6)] * frames, [BASE] * frames, 1)
-    steps = [step for step in known_deformations() for _ in range(FRAMES_PER_STEP)]
-    step_images = render_sequence(scene, variant, steps, [BASE] * len(steps), 2)
-    rng = np.random.default_rng(3)
-    robust_deformations, robust_options = robustness_conditions(frames, rng)
-    robust_images = render_sequence(scene, variant, robust_deformations, robust_options, 4)
+@dataclass
+class Images:
+    """One scene's benchmark images, rendered once for every pipeline that sees it."""
 
+    rest: list[np.ndarray]
+    steps: list[np.ndarray]
+    robust: list[np.ndarray]
+    robust_deformations: list[np.ndarray]
+
+
+_RENDER_JOB: tuple | None = None  # (scene, variant, chunks), inherited by forked workers
+
+
+def _render_chunk(index: int) -> list[np.ndarray]:
+    scene, variant, chunks = _RENDER_JOB
+    return render_sequence(scene, variant, *chunks[index])
+
+
+def render_images(scene: Scene, variant: Variant, frames: int, workers: int) -> Images:
+    """Rest, known-step and robustness images; rendering (not timed) uses `workers` cores."""
+    global _RENDER_JOB
+    steps = [step for step in known_deformations() for _ in range(FRAMES_PER_STEP)]
+    robust_deformations, robust_options = robustness_conditions(frames, np.random.default_rng(3))
+    jobs = [([np.zeros(6)] * frames, [BASE] * frames), (steps, [BASE] * len(steps)),
+            (robust_deformations, robust_options)]  # fmt: skip
+    chunks, owner = [], []
+    for job, (deformations, options) in enumerate(jobs):
+        for start in range(0, len(deformations), RENDER_CHUNK):
+            end = start + RENDER_CHUNK
+            chunks.append((deformations[start:end], options[start:end], 1000 * job + start))
+            owner.append(job)
+    _RENDER_JOB = (scene, variant, chunks)
+    with multiprocessing.get_context("fork").Pool(workers) as pool:
+        rendered = pool.map(_render_chunk, range(len(chunks)))
+    sets: list[list[np.ndarray]] = [[], [], []]
+    for job, images in zip(owner, rendered, strict=True):
+        sets[job].extend(images)
+    return Images(sets[0], sets[1], sets[2], robust_deformations)
+
+
+def evaluate(name, variant, pipeline_factory, images: Images, frames, report):
+    rest_images, step_images, robust_images = images.rest, images.steps, images.robust
+    robust_deformations = images.robust_deformations
     pipeline = pipeline_factory()
     rest_poses, rest_ms = run(pipeline, rest_images)
     rest = measured_rest(variant, rest_poses)
@@ -312,6 +351,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("variant", nargs="?", help="variant folder (default: exports/default)")
     parser.add_argument("--frames", type=int, default=200)
+    parser.add_argument("--workers", type=int, default=2, help="processes for rendering only")
     args = parser.parse_args()
     cv2.setNumThreads(1)
     variant, source = load_benchmark_variant(args.variant)
@@ -327,8 +367,11 @@ def main() -> int:
             marker_scene(variant, marker_mm),
         ),
     }
+    rendered: dict[int, Images] = {}
     for name, (factory, scene) in pipelines.items():
-        evaluate(name, variant, factory, scene, args.frames, report)
+        if id(scene) not in rendered:
+            rendered[id(scene)] = render_images(scene, variant, args.frames, args.workers)
+        evaluate(name, variant, factory, rendered[id(scene)], args.frames, report)
     print_report(report, source, args.frames)
     return 0
 

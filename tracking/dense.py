@@ -18,6 +18,9 @@ otherwise the cells inside the hull of the found corners' quadrant probes.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+
 import cv2
 import numpy as np
 
@@ -28,8 +31,28 @@ from tracking.variant import BoardSpec, Variant
 
 HUBER_K = 1.5  # in robust sigmas: the usual 95 %-efficiency point
 MIN_PIXELS = 200
+INITIAL_LIGHT = np.array([0.0, 1.0, 0.0, 0.0, 0.0])  # offset, gain, blur dC: the print as is
+OUTLIER_SIGMAS = 3.0
+MAX_OUTLIER_SHARE = 0.05  # of a cell's pixels: above it, something covers part of the cell
+MIN_CELL_PIXELS = 4
+REMAP_ROW = 1024
+RESELECT_PX = 0.25
+BOX_PAD_PX = 2
+EDGE_BAND = 0.2  # of the steepest slope: a band of +-1.8 blur sigmas around each edge
+ALL, SLOPE = "all", "slope"  # channel sets of the template tables
 MIN_NOISE = 1.0  # grey levels: below it the residuals are model error, not noise to weigh
 SATURATED = (1, 254)  # grey levels outside which a pixel is clipped
+
+
+@dataclass(frozen=True)
+class DenseFit:
+    """A refined pose and its covariance (6 x 6: v in mm, w in rad, on the right of the
+    pose), from the residual noise and the pixels' information."""
+
+    camera_T_tag: np.ndarray
+    covariance: np.ndarray
+    photometric: np.ndarray  # offset, gain (grey levels) and blur change dC (mm^2)
+    residual_scale: float  # robust sigma of the residuals, grey levels
 
 
 class DenseRefiner:
@@ -41,6 +64,7 @@ class DenseRefiner:
         px_per_mm: float,
         image_blur_px: float,
         iterations: int,
+        stride: int,
         probe_offsets: np.ndarray,
     ):
         spec = variant.board
@@ -48,73 +72,161 @@ class DenseRefiner:
         self.iterations = iterations
         self.probe_offsets = probe_offsets
         self.corners = chessboard_corners(spec)[:, :2]
-        self.cells = _flat_bordered_cells(spec)
+        self.cuts = _flat_cuts(spec)
+        self.cells = _cells(*self.cuts)
         self.margin_mm = 0.25 * spec.square_mm  # the printed white strip around the squares
-        self.whole = _rectangle(-self.margin_mm, spec.width_mm + self.margin_mm,
-                                -self.margin_mm, spec.height_mm + self.margin_mm)  # fmt: skip
         self.px_per_mm = px_per_mm
         self.maps = _template_maps(variant, px_per_mm, image_blur_px, self.margin_mm)
-        self.normalised = _normalised_pixel_grid(self.camera)
+        # remap interpolates up to four channels at once
+        self.tables = {
+            ALL: [
+                np.ascontiguousarray(self.maps[:, :, :3]),
+                np.ascontiguousarray(self.maps[:, :, 3:6]),
+            ],
+            SLOPE: [np.ascontiguousarray(self.maps[:, :, 6:9])],
+        }
+        self.steepest = float(self.maps[:, :, 6].max())
+        self.stride = stride
+        self.normalised = _normalised_pixel_grid(self.camera).reshape(-1, 2)
+        m = self.margin_mm
+        self.outline = np.array([[-m, -m, 0], [spec.width_mm + m, -m, 0],
+                                 [spec.width_mm + m, spec.height_mm + m, 0],
+                                 [-m, spec.height_mm + m, 0]], dtype=float)  # fmt: skip
+        self._selection: tuple[bytes, np.ndarray, np.ndarray] | None = None
 
     def refine(
         self, gray: np.ndarray, camera_T_tag: np.ndarray, ids: np.ndarray
-    ) -> np.ndarray | None:
+    ) -> DenseFit | None:
         """Refined camera_T_tag from the image, given the ids of the corners seen; None if
-        too little of the tag can be used or the fit does not converge."""
-        region = self.whole[None] if len(ids) == len(self.corners) else self._seen_cells(ids)
-        if region is None:
-            return None
-        rows, cols = self._pixels_in(region, camera_T_tag)
-        values = gray[rows, cols].astype(float)
+        too little of the tag can be used or the fit does not converge.
+
+        With part of the tag hidden, the fit on the cells the corners vouch for is followed
+        by a second one on every cell that fit explains: the hull of the seen corners is
+        smaller than what the occluder leaves, and the tilt hangs on the tag's extent.
+        """
+        fit = self._fit(gray, camera_T_tag, self._pixels(camera_T_tag, ids), INITIAL_LIGHT)
+        if fit is None or len(ids) == len(self.corners):
+            return fit
+        clean = self._explained_cells(gray, fit)
+        grown = self._pixels_on_edges(fit.camera_T_tag, clean)
+        return self._fit(gray, fit.camera_T_tag, grown, fit.photometric) or fit
+
+    def _fit(
+        self, gray: np.ndarray, seed: np.ndarray, pixels: np.ndarray, photometric: np.ndarray
+    ) -> DenseFit | None:
+        """Gauss-Newton from `seed` on the given pixels (flat indices) of the image."""
+        values = gray.ravel()[pixels].astype(float)
         unclipped = (values > SATURATED[0]) & (values < SATURATED[1])
-        rows, cols, values = rows[unclipped], cols[unclipped], values[unclipped]
-        rays = self.normalised[rows, cols].astype(float)
-        pose = camera_T_tag.copy()
-        photometric = np.array([0.0, 1.0, 0.0, 0.0, 0.0])  # offset, gain, blur dC (mm^2)
-        edges = None
-        for _ in range(self.iterations):
-            plane = _plane_points(pose, rays)
-            samples = self._sample(plane)
-            if edges is None:
-                edges = _edge_pixels(samples)
-                if edges.sum() < MIN_PIXELS:
-                    return None
-                rays, values, plane = rays[edges], values[edges], plane[edges]
-                samples = samples[:, edges]
-            jacobian, residual = _linearise(pose, plane, samples, values, photometric)
-            step = _robust_step(jacobian, residual)
-            if step is None:
+        if unclipped.sum() < MIN_PIXELS:
+            return None
+        values = values[unclipped]
+        rays = np.c_[self.normalised[pixels[unclipped]], np.ones(len(values))]
+        pose, photometric = seed.copy(), photometric.copy()
+        for iteration in range(self.iterations):
+            jacobian, residual = _linearise(pose, rays, self._sample, values, photometric)
+            # The first step unweighted: far from the fit every edge pixel looks an outlier.
+            solved = _robust_step(jacobian, residual, robust=iteration > 0)
+            if solved is None:
                 return None
+            step, covariance, scale = solved
             photometric += step[:5]
             pose = pose @ _exp(step[5:])
-            if np.abs(step[5:8]).max() < 1e-5 and np.abs(step[8:]).max() < 1e-7:
+            # Near the fit steps shrink over tenfold per iteration: what is left is under
+            # 1e-4 mm and 5e-6 rad. The first step's covariance is not one to report: its
+            # residuals come before the light was fitted.
+            converged = np.abs(step[5:8]).max() < 1e-3 and np.abs(step[8:]).max() < 5e-5
+            if converged and iteration > 0:
                 break
-        return pose
+        return DenseFit(pose, covariance[5:, 5:], photometric, scale)
 
-    def _sample(self, plane: np.ndarray) -> np.ndarray:
-        """S and its derivatives (per mm) at plane points: (6, N) for S, Sx, Sy, Sxx, Sxy, Syy.
+    def _explained_cells(self, gray: np.ndarray, fit: DenseFit) -> np.ndarray:
+        """Per cell (plus a last False for the margin): few of its pixels are outliers of the
+        fit, so nothing hides it."""
+        pixels = self._pixels_on_edges(fit.camera_T_tag, None)
+        rays = np.c_[self.normalised[pixels], np.ones(len(pixels))]
+        values = gray.ravel()[pixels].astype(float)
+        _, residual = _linearise(fit.camera_T_tag, rays, self._sample, values, fit.photometric)
+        cells = self._cell_of(_plane_points(fit.camera_T_tag, self.normalised[pixels]))
+        counted = cells >= 0
+        outlier = np.abs(residual[counted]) > OUTLIER_SIGMAS * fit.residual_scale
+        size = len(self.cells)
+        total = np.bincount(cells[counted], minlength=size)
+        bad = np.bincount(cells[counted], weights=outlier, minlength=size)
+        clean = (total >= MIN_CELL_PIXELS) & (bad <= MAX_OUTLIER_SHARE * total)
+        return np.append(clean, False)
 
-        Bilinear in float: `cv2.remap` rounds positions to 1/32 px, a bias at this scale.
+    def _pixels(self, camera_T_tag: np.ndarray, ids: np.ndarray) -> np.ndarray:
+        """Flat indices of the pixels that take part; kept while the tag moves less than
+        RESELECT_PX and the same corners are seen (tracking at rest reuses them)."""
+        outline = project(self.camera, camera_T_tag, self.outline)
+        key = ids.tobytes()
+        if self._selection is not None:
+            last_key, last_outline, last_pixels = self._selection
+            if last_key == key and np.abs(last_outline - outline).max() < RESELECT_PX:
+                return last_pixels
+        seen = self._seen_cells(ids) if len(ids) < len(self.corners) else None
+        pixels = self._pixels_on_edges(camera_T_tag, seen)
+        self._selection = (key, outline, pixels)
+        return pixels
+
+    def _pixels_on_edges(self, camera_T_tag: np.ndarray, seen: np.ndarray | None) -> np.ndarray:
+        """Pixels whose centres see the print's slope: 1 in `stride` of the whole tag, or
+        all of those in the cells `seen`, if given.
+
+        Flat print says nothing about the pose. Choosing by where each pixel centre falls
+        keeps the band around every edge symmetric: pixels on one side only would turn any
+        blur mismatch into a shift of the edge.
         """
-        height, width = self.maps.shape[:2]
-        u = np.clip((plane[:, 0] + self.margin_mm) * self.px_per_mm - 0.5, 0, width - 1.001)
-        v = np.clip((plane[:, 1] + self.margin_mm) * self.px_per_mm - 0.5, 0, height - 1.001)
-        u0, v0 = u.astype(int), v.astype(int)
-        fu, fv = (u - u0)[:, None], (v - v0)[:, None]
-        maps = self.maps
-        top = maps[v0, u0] * (1 - fu) + maps[v0, u0 + 1] * fu
-        bottom = maps[v0 + 1, u0] * (1 - fu) + maps[v0 + 1, u0 + 1] * fu
-        values = (top * (1 - fv) + bottom * fv).T
+        width, height = self.camera.width, self.camera.height
+        outline = project(self.camera, camera_T_tag, self.outline)
+        c0, r0 = np.maximum(np.floor(outline.min(axis=0)).astype(int) - BOX_PAD_PX, 0)
+        c1, r1 = np.minimum(np.ceil(outline.max(axis=0)).astype(int) + BOX_PAD_PX, [width, height])
+        rows, cols = np.mgrid[r0:r1, c0:c1]
+        # A lattice (blind to where the edges fall); a partly hidden tag needs all its pixels.
+        stride = self.stride if seen is None else 1
+        lattice = (rows + cols) % stride == 0
+        pixels = rows[lattice] * width + cols[lattice]
+        plane = _plane_points(camera_T_tag, self.normalised[pixels])
+        keep = self._sample(plane, SLOPE)[0] > EDGE_BAND * self.steepest
+        if seen is not None:
+            keep &= seen[self._cell_of(plane)]
+        return pixels[keep]
+
+    def _cell_of(self, points: np.ndarray) -> np.ndarray:
+        """Index into `cells` of the cell holding each point, -1 in the outer margin."""
+        xs, ys = self.cuts
+        ix = np.searchsorted(xs, points[:, 0]) - 1
+        iy = np.searchsorted(ys, points[:, 1]) - 1
+        inside = (ix >= 0) & (ix < len(xs) - 1) & (iy >= 0) & (iy < len(ys) - 1)
+        return np.where(inside, iy * (len(xs) - 1) + ix, -1)
+
+    def _sample(self, plane: np.ndarray, channels: str = ALL) -> list[np.ndarray]:
+        """S and its derivatives (per mm) at plane points (N, 2): [S, Sx, Sy, Sxx, Sxy, Syy]
+        for channels ALL, [|grad S|] for SLOPE; float32 arrays of N."""
+        count = len(plane)
+        # remap wants maps shorter than 32767 on each side: lay the points out in rows.
+        coords = np.empty((2, -(-count // REMAP_ROW) * REMAP_ROW), np.float32)
+        coords[:, count:] = 0.0
+        np.multiply(plane.T, self.px_per_mm, out=coords[:, :count], casting="unsafe")
+        coords[:, :count] += self.margin_mm * self.px_per_mm - 0.5
+        u, v = (c.reshape(-1, REMAP_ROW) for c in coords)
+        values = []
+        for table in self.tables[channels]:
+            sampled = cv2.remap(table, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+            values.extend(sampled.reshape(-1, 3)[:count].T)
+        if channels != ALL:
+            return values[:1]
         # Bilinear interpolation overshoots a curved S by f(1 - f) h^2 S'' / 2 per axis; the
         # curvature is at hand, so take it off (the pose's fixed point hangs on S itself).
-        h2 = 0.5 / self.px_per_mm**2
-        values[0] -= h2 * (
-            fu[:, 0] * (1 - fu[:, 0]) * values[3] + fv[:, 0] * (1 - fv[:, 0]) * values[5]
+        fu, fv = coords[0, :count] % 1.0, coords[1, :count] % 1.0
+        values[0] = values[0] - (0.5 / self.px_per_mm**2) * (
+            fu * (1 - fu) * values[3] + fv * (1 - fv) * values[5]
         )
         return values
 
-    def _seen_cells(self, ids: np.ndarray) -> np.ndarray | None:
-        """(n, 4, 2) cells (mm) inside the hull of the seen corners' probes, or None.
+    def _seen_cells(self, ids: np.ndarray) -> np.ndarray:
+        """Per cell (plus a last False for the margin's -1): inside the hull of the seen
+        corners' probes.
 
         A straight-edged occluder that misses every probe misses their hull, and the cell
         borders run through flat print, so no edge is cut in half by the region's border.
@@ -122,32 +234,15 @@ class DenseRefiner:
         probes = (self.corners[ids][:, None, :] + self.probe_offsets).reshape(-1, 2)
         hull = cv2.convexHull(probes.astype(np.float32)).reshape(-1, 2).astype(float)
         inside = np.all(_inside_convex(hull, self.cells.reshape(-1, 2)).reshape(-1, 4), axis=1)
-        return self.cells[inside] if inside.any() else None
-
-    def _pixels_in(
-        self, polygons_mm: np.ndarray, camera_T_tag: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Row and column indices of the image pixels whose centres fall in the polygons."""
-        flat = polygons_mm.reshape(-1, 2)
-        image = project(self.camera, camera_T_tag, np.c_[flat, np.zeros(len(flat))])
-        c0, r0 = np.maximum(np.floor(image.min(axis=0)).astype(int) - 1, 0)
-        c1, r1 = np.minimum(
-            np.ceil(image.max(axis=0)).astype(int) + 2, [self.camera.width, self.camera.height]
-        )
-        if c1 - c0 < 4 or r1 - r0 < 4:
-            return np.zeros(0, int), np.zeros(0, int)
-        mask = np.zeros((r1 - r0, c1 - c0), np.uint8)
-        shifted = np.rint((image - [c0, r0]) * 16).astype(np.int32).reshape(-1, 4, 2)
-        cv2.fillPoly(mask, list(shifted), 255, cv2.LINE_8, 4)
-        rows, cols = np.nonzero(mask)
-        return rows + r0, cols + c0
+        return np.append(inside, False)
 
 
 def _template_maps(
     variant: Variant, px_per_mm: float, image_blur_px: float, margin_mm: float
 ) -> np.ndarray:
     """The print as the camera sees it (grey 0..255 on the tag plane) and its derivatives
-    per mm, (rows, cols, 6): S, Sx, Sy, Sxx, Sxy, Syy.
+    per mm, (rows, cols, 9): S, Sx, Sy, Sxx, Sxy, Syy and the slope |grad S| (three times:
+    remap interpolates whole pixels of 1, 3 or 4 channels).
 
     Blur: the optics' Gaussian plus the pixel's own box (variance 1/12 px^2), taken into mm
     at the nominal distance, less the box the area-sampled texture already has.
@@ -164,7 +259,8 @@ def _template_maps(
     gy, gx = np.gradient(grey, step)
     gxy, gxx = np.gradient(gx, step)
     gyy = np.gradient(gy, step, axis=0)
-    return np.stack([grey, gx, gy, gxx, gxy, gyy], axis=2)
+    slope = np.hypot(gx, gy)
+    return np.stack([grey, gx, gy, gxx, gxy, gyy, slope, slope, slope], axis=2).astype(np.float32)
 
 
 def _image_px_per_mm(variant: Variant) -> float:
@@ -192,72 +288,71 @@ def _normalised_pixel_grid(camera) -> np.ndarray:
 
 def _plane_points(camera_T_tag: np.ndarray, rays: np.ndarray) -> np.ndarray:
     """Where the rays (normalised image points, N x 2) meet the tag plane: (N, 2) mm."""
-    plane_to_ray = camera_T_tag[:3][:, [0, 1, 3]]
-    mapped = np.linalg.solve(plane_to_ray, np.c_[rays, np.ones(len(rays))].T)
-    return (mapped[:2] / mapped[2]).T
+    origin, d = _rays_in_tag(camera_T_tag, np.c_[rays, np.ones(len(rays))])
+    return origin[:2] - (origin[2] / d[:, 2])[:, None] * d[:, :2]
 
 
-def _edge_pixels(samples: np.ndarray) -> np.ndarray:
-    """Pixels where the print has a gradient: flat print says nothing about the pose."""
-    slope = np.hypot(samples[1], samples[2])  # grey levels per mm
-    return slope > 0.02 * slope.max()
+def _rays_in_tag(camera_T_tag: np.ndarray, rays: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The camera centre (3,) and the ray directions (N, 3) in the tag's frame."""
+    rotation, translation = camera_T_tag[:3, :3], camera_T_tag[:3, 3]
+    return -rotation.T @ translation, rays @ rotation
 
 
 def _linearise(
     camera_T_tag: np.ndarray,
-    plane: np.ndarray,
-    samples: np.ndarray,
+    rays: np.ndarray,
+    sample: Callable[[np.ndarray], list[np.ndarray]],
     values: np.ndarray,
     photometric: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Jacobian (N, 11) of the predicted grey levels and the residuals (N,).
 
     Unknowns: offset, gain, blur dC (xx, xy, yy), then the pose step (v mm, w rad) on the
-    right, camera_T_tag @ exp(step). A pixel's ray is fixed, so a pose step moves the
-    point it sees on the plane by dx = -(dm/dx)^-1 (dm/dstep).
+    right, camera_T_tag @ exp(step). The step moves the tag point p a pixel's ray meets by
+    q = v + w x p; sliding back along the ray (direction d) to the plane, the ray meets the
+    plane at p - q + (q_z / d_z) d.
     """
+    origin, d = _rays_in_tag(camera_T_tag, rays)
+    a, b = d[:, 0] / d[:, 2], d[:, 1] / d[:, 2]
+    x, y = origin[0] - origin[2] * a, origin[1] - origin[2] * b
+    s, sx, sy, sxx, sxy, syy = sample(np.column_stack([x, y]))
     offset, gain, cxx, cxy, cyy = photometric
-    s, sx, sy, sxx, sxy, syy = samples
     blur = 0.5 * (cxx * sxx + cyy * syy) + cxy * sxy
     residual = values - (offset + gain * (s + blur))
-
-    rotation, translation = camera_T_tag[:3, :3], camera_T_tag[:3, 3]
-    local = np.c_[plane, np.zeros(len(plane))]
-    point = local @ rotation.T + translation
-    inv_z = 1.0 / point[:, 2]
-    # d(normalised image point) / d(camera point): (N, 2, 3)
-    d_project = np.zeros((len(point), 2, 3))
-    d_project[:, 0, 0] = d_project[:, 1, 1] = inv_z
-    d_project[:, 0, 2] = -point[:, 0] * inv_z**2
-    d_project[:, 1, 2] = -point[:, 1] * inv_z**2
-    d_image_d_camera = d_project @ rotation  # (N, 2, 3), in the tag's axes
-    d_image_d_plane = d_image_d_camera[:, :, :2]
-    # d(tag point)/d(step) for exp(step) applied to a point p: [I | -[p]x]
-    d_point = np.zeros((len(point), 3, 6))
-    d_point[:, [0, 1, 2], [0, 1, 2]] = 1.0
-    d_point[:, :, 3:] = -_skew(local)
-    d_image_d_step = d_image_d_camera @ d_point  # (N, 2, 6)
-    d_plane_d_step = -np.linalg.solve(d_image_d_plane, d_image_d_step)  # (N, 2, 6)
-    d_grey_d_step = gain * (sx[:, None] * d_plane_d_step[:, 0] + sy[:, None] * d_plane_d_step[:, 1])
-
-    jacobian = np.column_stack([
-        np.ones_like(s), s + blur, 0.5 * gain * sxx, gain * sxy, 0.5 * gain * syy, d_grey_d_step,
-    ])  # fmt: skip
+    along_ray = gain * (a * sx + b * sy)  # grey change per unit q_z
+    jacobian = np.empty((len(s), 11))
+    jacobian[:, 0] = 1.0
+    jacobian[:, 1] = s + blur
+    jacobian[:, 2] = 0.5 * gain * sxx
+    jacobian[:, 3] = gain * sxy
+    jacobian[:, 4] = 0.5 * gain * syy
+    jacobian[:, 5] = -gain * sx
+    jacobian[:, 6] = -gain * sy
+    jacobian[:, 7] = along_ray
+    jacobian[:, 8] = along_ray * y
+    jacobian[:, 9] = -along_ray * x
+    jacobian[:, 10] = gain * (sx * y - sy * x)
     return jacobian, residual
 
 
-def _robust_step(jacobian: np.ndarray, residual: np.ndarray) -> np.ndarray | None:
-    """Gauss-Newton step with Huber weights; None if the system is singular."""
-    scale = max(1.4826 * np.median(np.abs(residual - np.median(residual))), MIN_NOISE)
-    ratio = np.abs(residual) / (HUBER_K * scale)
-    weights = np.where(ratio <= 1.0, 1.0, 1.0 / np.maximum(ratio, 1e-12))
-    weighted = jacobian * weights[:, None]
-    normal = weighted.T @ jacobian
+def _robust_step(
+    jacobian: np.ndarray, residual: np.ndarray, robust: bool
+) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """Gauss-Newton step, with Huber weights from the residuals if `robust`, the covariance
+    of the unknowns and the residuals' robust sigma; None if the system is singular."""
+    scale = max(1.4826 * np.median(np.abs(residual)), MIN_NOISE)
+    weighted = jacobian
+    if robust:
+        ratio = np.abs(residual) / (HUBER_K * scale)
+        weighted = jacobian * np.where(ratio <= 1.0, 1.0, 1.0 / np.maximum(ratio, 1e-12))[:, None]
     try:
-        step = np.linalg.solve(normal, weighted.T @ residual)
+        inverse = np.linalg.inv(weighted.T @ jacobian)
     except np.linalg.LinAlgError:
         return None
-    return step if np.all(np.isfinite(step)) else None
+    step = inverse @ (weighted.T @ residual)
+    if not np.all(np.isfinite(step)):
+        return None
+    return step, scale**2 * inverse, scale
 
 
 def _exp(step: np.ndarray) -> np.ndarray:
@@ -265,22 +360,10 @@ def _exp(step: np.ndarray) -> np.ndarray:
     return make_transform(rotation, step[:3])
 
 
-def _skew(points: np.ndarray) -> np.ndarray:
-    skew = np.zeros((len(points), 3, 3))
-    skew[:, 0, 1], skew[:, 0, 2] = -points[:, 2], points[:, 1]
-    skew[:, 1, 0], skew[:, 1, 2] = points[:, 2], -points[:, 0]
-    skew[:, 2, 0], skew[:, 2, 1] = -points[:, 1], points[:, 0]
-    return skew
+def _flat_cuts(spec: BoardSpec) -> tuple[np.ndarray, np.ndarray]:
+    """x and y lines (mm) cutting the board into cells whose borders run through flat print.
 
-
-def _rectangle(x0: float, x1: float, y0: float, y1: float) -> np.ndarray:
-    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
-
-
-def _flat_bordered_cells(spec: BoardSpec) -> np.ndarray:
-    """(n, 4, 2) cells tiling the board whose borders all run through flat print.
-
-    Borders sit at k * square +- inset, with the inset reaching the middle of a marker's
+    Lines sit at k * square +- inset, with the inset reaching the middle of a marker's
     black border ring; inside a black square every line is flat.
     """
     border_cell = spec.marker_mm / (make_board(spec).getDictionary().markerSize + 2)
@@ -290,12 +373,16 @@ def _flat_bordered_cells(spec: BoardSpec) -> np.ndarray:
         grid = np.arange(squares + 1) * spec.square_mm
         return np.sort(np.concatenate([grid - inset, grid + inset]))
 
-    xs, ys = cuts(spec.squares_x), cuts(spec.squares_y)
+    return cuts(spec.squares_x), cuts(spec.squares_y)
+
+
+def _cells(xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """(n, 4, 2) rectangles between consecutive cuts, row by row."""
     return np.array([
-        _rectangle(x0, x1, y0, y1)
+        [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
         for y0, y1 in zip(ys[:-1], ys[1:], strict=True)
         for x0, x1 in zip(xs[:-1], xs[1:], strict=True)
-    ])  # fmt: skip
+    ], dtype=float)  # fmt: skip
 
 
 def _inside_convex(polygon: np.ndarray, points: np.ndarray) -> np.ndarray:

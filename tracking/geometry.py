@@ -112,3 +112,14 @@ def mean_transform(transforms: list[np.ndarray]) -> np.ndarray:
 def rotation_angle_deg(rotation: np.ndarray) -> float:
     """Angle of a rotation in degrees."""
     return float(np.degrees(np.arccos(np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0))))
+
+
+def adjoint(transform: np.ndarray) -> np.ndarray:
+    """6 x 6 adjoint of a transform, for steps (v, w) on the right: T exp(x) T^-1 = exp(Ad x)."""
+    rotation, translation = transform[:3, :3], transform[:3, 3]
+    skew = np.array([[0.0, -translation[2], translation[1]], [translation[2], 0.0, -translation[0]],
+                     [-translation[1], translation[0], 0.0]])  # fmt: skip
+    result = np.zeros((6, 6))
+    result[:3, :3] = result[3:, 3:] = rotation
+    result[:3, 3:] = skew @ rotation
+    return result

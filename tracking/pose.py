@@ -15,14 +15,14 @@ and a pose near the nominal one; an invalid frame carries no pose.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
 
 from tracking.board import board_pattern, chessboard_corners, make_board
-from tracking.dense import DenseRefiner
-from tracking.geometry import invert, make_transform, rotation_angle_deg
+from tracking.dense import DenseFit, DenseRefiner
+from tracking.geometry import adjoint, invert, make_transform, rotation_angle_deg
 from tracking.render import project
 from tracking.variant import Variant
 
@@ -46,7 +46,12 @@ class TrackerSettings:
     dense_refinement: bool = True
     template_px_per_mm: float = 16.0  # the blurred print must be smooth at this sampling
     dense_iterations: int = 6
+    dense_stride: int = 3  # 1 in n pixels near the print's edges takes part
     max_dense_disagreement_px: float = 0.5  # RMS, dense pose against the corners
+    # A frame is valid only if the fit predicts this 1-sigma or less on every signal axis:
+    # an error of 0.05 is then a 4-sigma event.
+    max_sigma_mm: float = 0.0125
+    max_sigma_deg: float = 0.0125
     image_blur_px: float = 0.8  # optical blur (Gaussian sigma) the template is matched to
 
 
@@ -59,6 +64,9 @@ class PoseResult:
     corners: int
     reprojection_px: float
     method: str  # "track", "roi", "full" or "lost"
+    # predicted 1-sigma of the signal from this frame's fit (mm, mm, mm, deg, deg, deg);
+    # zeros without dense refinement
+    signal_sigma: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
 
 LOST = PoseResult(False, IDENTITY, 0, 0.0, "lost")
@@ -85,12 +93,13 @@ class PoseEstimator:
         self.last: np.ndarray | None = None  # the last valid pose, the seed of the search
         self.frames_since_valid = 0
         self.last_corners = 0
+        self._tag_to_connector = adjoint(variant.connector_T_tag)
         self._quadrant_sign = _quadrant_signs(variant)
         self._probe_offsets = _probe_offsets(variant.board)
         self._dense = (
             DenseRefiner(
                 variant, self.settings.template_px_per_mm, self.settings.image_blur_px,
-                self.settings.dense_iterations, self._probe_offsets,
+                self.settings.dense_iterations, self.settings.dense_stride, self._probe_offsets,
             )
             if self.settings.dense_refinement
             else None
@@ -221,34 +230,70 @@ class PoseEstimator:
 
     def _pose_from_corners(self, gray: np.ndarray, corners: _Corners) -> PoseResult:
         settings = self.settings
+        rejected = PoseResult(False, IDENTITY, len(corners.ids), 0.0, corners.method)
         if len(corners.ids) < settings.min_corners or not self._well_spread(corners.ids):
-            return PoseResult(False, IDENTITY, len(corners.ids), 0.0, corners.method)
+            return rejected
         if corners.method == "track" and len(corners.ids) < self.last_corners - 1:
             # Losing corners from one frame to the next means a jump or a new occluder: the
             # rest may have locked onto the wrong structure, so let detection (by id) decide.
-            return PoseResult(False, IDENTITY, len(corners.ids), 0.0, corners.method)
-        objects = self.object_corners[corners.ids]
-        pose = self._solve_pnp(objects, corners.image)
-        if corners.method != "track" and len(corners.ids) < len(self.object_corners):
+            return rejected
+        pose = self._solve_pnp(self.object_corners[corners.ids], corners.image)
+        if (
+            pose is not None
+            and corners.method != "track"
+            and len(corners.ids) < len(self.object_corners)
+        ):
             # The detector misses corners next to markers it did not decode; look for them
             # where this first pose puts them (each one still has to pass the quadrant test).
             completed = self._track_corners(gray, pose)
             if len(completed.ids) > len(corners.ids):
                 corners = _Corners(completed.ids, completed.image, corners.method)
-                objects = self.object_corners[corners.ids]
-                pose = self._solve_pnp(objects, corners.image)
+                pose = self._solve_pnp(self.object_corners[corners.ids], corners.image)
+        if pose is None:
+            return rejected
+        objects = self.object_corners[corners.ids]
+        sigma = np.zeros(6)
         if self._dense is not None:
-            dense = self._dense.refine(gray, pose, corners.ids)
-            if dense is not None and _rms(self.camera, dense, objects, corners.image) <= max(
-                settings.max_dense_disagreement_px,
-                1.5 * _rms(self.camera, pose, objects, corners.image),
-            ):
-                pose = dense
+            fit = self._refine(gray, pose, corners, objects)
+            if fit is None:
+                return rejected  # corners alone are far from the precision asked of a valid pose
+            pose, sigma = fit.camera_T_tag, self._signal_sigma(fit.covariance)
         error = _rms(self.camera, pose, objects, corners.image)
-        valid = error <= settings.max_reprojection_px and self._near_nominal(pose)
-        return PoseResult(
-            valid, pose if valid else IDENTITY, len(corners.ids), error, corners.method
+        valid = (
+            error <= settings.max_reprojection_px
+            and self._near_nominal(pose)
+            and np.all(sigma[:3] <= settings.max_sigma_mm)
+            and np.all(sigma[3:] <= settings.max_sigma_deg)
         )
+        if not valid:
+            return PoseResult(False, IDENTITY, len(corners.ids), error, corners.method)
+        return PoseResult(True, pose, len(corners.ids), error, corners.method, sigma)
+
+    def _refine(
+        self, gray: np.ndarray, pose: np.ndarray, corners: _Corners, objects: np.ndarray
+    ) -> DenseFit | None:
+        """The dense fit, if it converged and agrees with the corners."""
+        corner_rms = _rms(self.camera, pose, objects, corners.image)
+        seed = pose
+        # A still tag: the last refined pose is a far better start than the corners.
+        if (
+            self.last is not None
+            and self.frames_since_valid == 0
+            and _rms(self.camera, self.last, objects, corners.image) <= corner_rms + 0.05
+        ):
+            seed = self.last
+        fit = self._dense.refine(gray, seed, corners.ids)
+        limit = max(self.settings.max_dense_disagreement_px, 1.5 * corner_rms)
+        if fit is None or _rms(self.camera, fit.camera_T_tag, objects, corners.image) > limit:
+            return None
+        return fit
+
+    def _signal_sigma(self, covariance: np.ndarray) -> np.ndarray:
+        """1-sigma of the 6D signal (mm, deg) from the tag pose's covariance: the connector
+        sees a tag pose step through the lever from tag to connector."""
+        signal = self._tag_to_connector @ covariance @ self._tag_to_connector.T
+        sigma = np.sqrt(np.clip(np.diag(signal), 0.0, None))
+        return np.concatenate([sigma[:3], np.degrees(sigma[3:])])
 
     def _well_spread(self, ids: np.ndarray) -> bool:
         """Corners span at least one square in both directions (not all on one line)."""
@@ -256,11 +301,14 @@ class PoseEstimator:
         spread = np.linalg.svd(points - points.mean(axis=0), compute_uv=False)
         return bool(spread[-1] / np.sqrt(len(ids)) > 0.25 * self.variant.board.square_mm)
 
-    def _solve_pnp(self, objects: np.ndarray, image: np.ndarray) -> np.ndarray:
+    def _solve_pnp(self, objects: np.ndarray, image: np.ndarray) -> np.ndarray | None:
+        """IPPE then LM; None when IPPE finds no solution (degenerate corners)."""
         camera = self.camera
         _, rvecs, tvecs, errors = cv2.solvePnPGeneric(
             objects, image, camera.camera_matrix, camera.dist_coeffs, flags=cv2.SOLVEPNP_IPPE
         )
+        if not rvecs:
+            return None
         prior = self.last if self.last is not None else self.nominal
         candidates = [_transform(r, t) for r, t in zip(rvecs, tvecs, strict=True)]
         errors = np.ravel(errors)
