@@ -12,13 +12,17 @@ while the CAD side has not written one), 848x480, noise sigma 2 grey levels, blu
   how many valid frames are off by more than 0.5 mm.
 The single-marker baseline sees one ArUco marker as large as the whole ChArUco board, as in
 Ouyang et al. 2020; the OpenCV baseline is `detectBoard` on the full frame + IPPE.
+Last, the start-up of `sfcad track` on a one-image source (process start to exit).
 """
 
 from __future__ import annotations
 
 import argparse
 import multiprocessing
+import shutil
+import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -373,7 +377,32 @@ def main() -> int:
             rendered[id(scene)] = render_images(scene, variant, args.frames, args.workers)
         evaluate(name, variant, factory, rendered[id(scene)], args.frames, report)
     print_report(report, source, args.frames)
+    folder = Path(args.variant) if args.variant else ROOT / "exports" / "default"
+    if (folder / "tracker.yaml").is_file():
+        print(f"sfcad track, process start to exit on one image: {startup_seconds(folder, variant):.2f} s"
+              " (median of 5; goal under 0.5 s to the first frame)")  # fmt: skip
     return 0
+
+
+def startup_seconds(variant_dir: Path, variant: Variant, runs: int = 5) -> float:
+    """Median wall time of the `sfcad track` command on a one-image source, start to exit."""
+    command = shutil.which("sfcad")
+    if command is None:
+        raise SystemExit("sfcad is not on PATH: pip install -e . first")
+    with tempfile.TemporaryDirectory() as folder:
+        image = Path(folder) / "frame.png"
+        frame = board_scene(variant).render(
+            variant.camera_T_tag_rest, BASE, np.random.default_rng(0)
+        )
+        cv2.imwrite(str(image), frame)
+        arguments = [command, "track", str(variant_dir), "--source", str(image), "--out",
+                     str(Path(folder) / "signal.csv"), "--zero", "1"]  # fmt: skip
+        times = []
+        for _ in range(runs):
+            start = time.perf_counter()
+            subprocess.run(arguments, check=True, capture_output=True)
+            times.append(time.perf_counter() - start)
+    return float(np.median(times))
 
 
 if __name__ == "__main__":

@@ -83,7 +83,7 @@ def test_heavily_occluded_tag_is_flagged_and_moderate_occlusion_stays_accurate()
     result = estimator.estimate(partly)
     assert result.valid and result.corners < 16
     translation, rotation = _error(result.camera_T_tag, truth)
-    assert translation < 0.3 and rotation < 0.3
+    assert translation < 0.05 and rotation < 0.05
 
 
 def test_pose_far_from_the_nominal_one_is_not_valid():

@@ -251,7 +251,7 @@ def _template_maps(
     shape = (int(round((spec.height_mm + 2 * margin_mm) * px_per_mm)),
              int(round((spec.width_mm + 2 * margin_mm) * px_per_mm)))  # fmt: skip
     texture = sample_pattern(board_pattern(spec).reflectance, (-margin_mm, -margin_mm), shape,
-                             px_per_mm, supersample=4, edge_supersample=16)  # fmt: skip
+                             px_per_mm)  # fmt: skip
     scale = px_per_mm / _image_px_per_mm(variant)
     sigma = np.sqrt(max((image_blur_px**2 + 1.0 / 12.0) * scale**2 - 1.0 / 12.0, 1e-6))
     grey = cv2.GaussianBlur((255.0 * texture).astype(np.float64), (0, 0), sigma)

@@ -1,0 +1,95 @@
+"""Dense refinement: bias on known deformations, occlusion, and its own error estimate."""
+
+from pathlib import Path
+
+import numpy as np
+from tracking_fixtures.variant import example_variant
+
+from tracking.demo import camera_T_tag_deformed
+from tracking.geometry import invert, vector_from_transform
+from tracking.pose import PoseEstimator, TrackerSettings
+from tracking.render import RenderOptions, render_tag
+from tracking.variant import load_variant
+
+EXPORTED = Path(__file__).resolve().parents[1] / "exports" / "default"
+# A face-on edge is quantised to 1 / 36 px by 6 x 6 samples, a false tilt larger than the
+# 0.01 deg asked for: the pixels an edge crosses get 24 x 24.
+EXACT = RenderOptions(blur_px=0.8, supersample=6, edge_supersample=24)
+
+
+def _variant():
+    return load_variant(EXPORTED) if (EXPORTED / "tracker.yaml").is_file() else example_variant()
+
+
+def _connector(variant, camera_T_tag):
+    return variant.flange_T_camera @ camera_T_tag @ invert(variant.connector_T_tag)
+
+
+def _signal(variant, camera_T_tag, rest):
+    """dT of DESIGN.md: the connector's motion from its rest pose, (mm, deg)."""
+    return vector_from_transform(invert(rest) @ _connector(variant, camera_T_tag))
+
+
+def _image(variant, deformation, options, seed=0):
+    pose = camera_T_tag_deformed(variant, np.asarray(deformation, dtype=float))
+    return render_tag(variant.board, variant.camera, pose, options, np.random.default_rng(seed))
+
+
+def test_known_deformations_come_out_without_bias():
+    """Noise-free frames, so what is left is the method's bias: within 0.01 mm and 0.01 deg
+    on steps of 2 mm and 3 deg, the axes where the lever from tag to connector turns the
+    tag's weakly seen tilt into millimetres."""
+    variant = _variant()
+    estimator = PoseEstimator(variant)
+    rest_result = estimator.estimate(_image(variant, np.zeros(6), EXACT))
+    assert rest_result.valid
+    rest = _connector(variant, rest_result.camera_T_tag)  # zeroed, as the tracker does
+    for step in ([2, 0, 0, 0, 0, 0], [0, 0, -2, 0, 0, 0], [0, 0, 0, 3, 0, 0], [0, 0, 0, 0, -3, 0]):
+        result = estimator.estimate(_image(variant, step, EXACT))
+        assert result.valid
+        error = _signal(variant, result.camera_T_tag, rest) - np.array(step)
+        assert np.abs(error[:3]).max() < 0.01, f"step {step}: {error.round(4)}"
+        assert np.abs(error[3:]).max() < 0.01, f"step {step}: {error.round(4)}"
+
+
+def test_predicted_sigma_is_a_close_upper_bound_of_the_noise():
+    """Each valid frame carries the 1-sigma its fit predicts for the signal. Over frames at
+    rest it must not promise better than the spread actually seen, nor be uselessly
+    cautious: it is scaled by residuals that also hold the model's own mismatch."""
+    variant = example_variant()
+    estimator = PoseEstimator(variant)
+    options = RenderOptions(blur_px=0.8, noise_sigma=2.0)
+    results = [
+        estimator.estimate(_image(variant, np.zeros(6), options, seed)) for seed in range(24)
+    ]
+    assert all(result.valid for result in results)
+    rest = variant.flange_T_connector_rest
+    signals = np.array([_signal(variant, result.camera_T_tag, rest) for result in results])
+    predicted = np.median([result.signal_sigma for result in results], axis=0)
+    measured = signals.std(axis=0, ddof=1)
+    ratio = measured / predicted
+    assert np.all((ratio > 1 / 3) & (ratio < 1.25)), ratio.round(2)
+
+
+def test_occluded_tag_is_refined_on_everything_the_occluder_leaves():
+    """40 % of the tag hidden from each of four sides: the fit grows from the cells the seen
+    corners vouch for to every cell it explains, and stays within 0.05 mm and 0.05 deg. The
+    sigma gate (off here, to see every fit) passes most such frames, not all."""
+    variant = _variant()
+    rest = variant.flange_T_connector_rest
+    deformation = np.array([0.6, -0.4, -1.0, 1.0, -1.5, 2.0])
+    passed_gate = 0
+    for angle in (20.0, 110.0, 200.0, 290.0):
+        options = RenderOptions(
+            blur_px=0.8, noise_sigma=2.0, supersample=6, edge_supersample=24, occlusion=0.4,
+            occlusion_angle_deg=angle,
+        )  # fmt: skip
+        image = _image(variant, deformation, options, seed=int(angle))
+        ungated = PoseEstimator(variant, TrackerSettings(max_sigma_mm=1.0, max_sigma_deg=1.0))
+        result = ungated.estimate(image)
+        assert result.valid and result.corners < len(ungated.object_corners)
+        error = _signal(variant, result.camera_T_tag, rest) - deformation
+        assert np.abs(error[:3]).max() < 0.05, f"occluder from {angle} deg: {error.round(4)}"
+        assert np.abs(error[3:]).max() < 0.05, f"occluder from {angle} deg: {error.round(4)}"
+        passed_gate += PoseEstimator(variant).estimate(image).valid
+    assert passed_gate >= 3
