@@ -26,7 +26,7 @@ import numpy as np
 
 from tracking.board import board_pattern, chessboard_corners, make_board
 from tracking.geometry import make_transform
-from tracking.render import project, sample_pattern
+from tracking.render import normalise, project, sample_pattern
 from tracking.variant import BoardSpec, Variant
 
 HUBER_K = 1.5  # in robust sigmas: the usual 95 %-efficiency point
@@ -274,15 +274,7 @@ def _image_px_per_mm(variant: Variant) -> float:
 def _normalised_pixel_grid(camera) -> np.ndarray:
     """(height, width, 2) undistorted normalised image coordinates of every pixel centre."""
     cols, rows = np.meshgrid(np.arange(camera.width, dtype=float), np.arange(camera.height))
-    pixels = np.stack([cols.ravel(), rows.ravel()], axis=1)
-    if camera.has_distortion:
-        normalised = cv2.undistortPoints(
-            pixels.reshape(-1, 1, 2), camera.camera_matrix, camera.dist_coeffs, None, None, None,
-            (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 50, 1e-12),
-        ).reshape(-1, 2)  # fmt: skip
-    else:
-        k = camera.camera_matrix
-        normalised = (pixels - [k[0, 2], k[1, 2]]) / [k[0, 0], k[1, 1]]
+    normalised = normalise(camera, np.stack([cols.ravel(), rows.ravel()], axis=1))
     return normalised.reshape(camera.height, camera.width, 2)
 
 

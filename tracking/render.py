@@ -45,21 +45,22 @@ class RenderOptions:
     margin_squares: float = 0.5  # printed white margin around the board
 
 
+def normalise(camera: CameraModel, pixels: np.ndarray) -> np.ndarray:
+    """Undistorted normalised image coordinates (N, 2) of pixel positions (N, 2)."""
+    if camera.has_distortion:
+        return cv2.undistortPoints(
+            pixels.reshape(-1, 1, 2), camera.camera_matrix, camera.dist_coeffs, None, None, None,
+            (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 50, 1e-12),
+        ).reshape(-1, 2)  # fmt: skip
+    k = camera.camera_matrix
+    return (pixels - [k[0, 2], k[1, 2]]) / [k[0, 0], k[1, 1]]
+
+
 def _plane_points_of_pixels(
     camera: CameraModel, camera_T_plane: np.ndarray, u: np.ndarray, v: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Where the rays through image points (u, v) meet the plane z = 0 of `camera_T_plane`."""
-    pixels = np.stack([u.ravel(), v.ravel()], axis=1)
-    if camera.has_distortion:
-        normalised = cv2.undistortPoints(
-            pixels.reshape(-1, 1, 2), camera.camera_matrix, camera.dist_coeffs, None, None, None,
-            (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 50, 1e-12),
-        ).reshape(-1, 2)  # fmt: skip
-    else:
-        k = camera.camera_matrix
-        normalised = np.stack(
-            [(pixels[:, 0] - k[0, 2]) / k[0, 0], (pixels[:, 1] - k[1, 2]) / k[1, 1]], 1
-        )
+    normalised = normalise(camera, np.stack([u.ravel(), v.ravel()], axis=1))
     plane_to_normalised = camera_T_plane[:3][:, [0, 1, 3]]
     normalised_to_plane = np.linalg.inv(plane_to_normalised)
     homogeneous = normalised_to_plane[:, :2] @ normalised.T + normalised_to_plane[:, 2:]
