@@ -95,16 +95,22 @@ class DenseRefiner:
         self._selection: tuple[bytes, np.ndarray, np.ndarray] | None = None
 
     def refine(
-        self, gray: np.ndarray, camera_T_tag: np.ndarray, ids: np.ndarray
+        self,
+        gray: np.ndarray,
+        camera_T_tag: np.ndarray,
+        ids: np.ndarray,
+        light: np.ndarray | None = None,
     ) -> DenseFit | None:
         """Refined camera_T_tag from the image, given the ids of the corners seen; None if
-        too little of the tag can be used or the fit does not converge.
+        too little of the tag can be used or the fit does not converge. `light` is a
+        previous fit's `photometric`, when `camera_T_tag` is that fit's pose (a still tag).
 
         With part of the tag hidden, the fit on the cells the corners vouch for is followed
         by a second one on every cell that fit explains: the hull of the seen corners is
         smaller than what the occluder leaves, and the tilt hangs on the tag's extent.
         """
-        fit = self._fit(gray, camera_T_tag, self._pixels(camera_T_tag, ids), INITIAL_LIGHT)
+        pixels = self._pixels(camera_T_tag, ids)
+        fit = self._fit(gray, camera_T_tag, pixels, INITIAL_LIGHT if light is None else light)
         if fit is None or len(ids) == len(self.corners):
             return fit
         clean = self._explained_cells(gray, fit)
@@ -114,7 +120,11 @@ class DenseRefiner:
     def _fit(
         self, gray: np.ndarray, seed: np.ndarray, pixels: np.ndarray, photometric: np.ndarray
     ) -> DenseFit | None:
-        """Gauss-Newton from `seed` on the given pixels (flat indices) of the image."""
+        """Gauss-Newton from `seed` on the given pixels (flat indices) of the image. Unless
+        `photometric` comes from a fit, the first step is unweighted (far from the fit every
+        edge pixel looks an outlier) and its covariance not one to report (its residuals
+        come before the light was fitted)."""
+        warm = photometric is not INITIAL_LIGHT
         values = gray.ravel()[pixels].astype(float)
         unclipped = (values > SATURATED[0]) & (values < SATURATED[1])
         if unclipped.sum() < MIN_PIXELS:
@@ -124,18 +134,16 @@ class DenseRefiner:
         pose, photometric = seed.copy(), photometric.copy()
         for iteration in range(self.iterations):
             jacobian, residual = _linearise(pose, rays, self._sample, values, photometric)
-            # The first step unweighted: far from the fit every edge pixel looks an outlier.
-            solved = _robust_step(jacobian, residual, robust=iteration > 0)
+            solved = _robust_step(jacobian, residual, robust=warm or iteration > 0)
             if solved is None:
                 return None
             step, covariance, scale = solved
             photometric += step[:5]
             pose = pose @ _exp(step[5:])
             # Near the fit steps shrink over tenfold per iteration: what is left is under
-            # 1e-4 mm and 5e-6 rad. The first step's covariance is not one to report: its
-            # residuals come before the light was fitted.
+            # 1e-4 mm and 5e-6 rad.
             converged = np.abs(step[5:8]).max() < 1e-3 and np.abs(step[8:]).max() < 5e-5
-            if converged and iteration > 0:
+            if converged and (warm or iteration > 0):
                 break
         return DenseFit(pose, covariance[5:, 5:], photometric, scale)
 

@@ -94,6 +94,7 @@ class PoseEstimator:
         self.frames_since_valid = 0
         self.last_corners = 0
         self._tag_to_connector = adjoint(variant.connector_T_tag)
+        self._last_fit: DenseFit | None = None  # the dense fit of the last valid frame
         self._quadrant_sign = _quadrant_signs(variant)
         self._probe_offsets = _probe_offsets(variant.board)
         self._dense = (
@@ -252,7 +253,7 @@ class PoseEstimator:
         if pose is None:
             return rejected
         objects = self.object_corners[corners.ids]
-        sigma = np.zeros(6)
+        sigma, fit = np.zeros(6), None
         if self._dense is not None:
             fit = self._refine(gray, pose, corners, objects)
             if fit is None:
@@ -267,6 +268,7 @@ class PoseEstimator:
         )
         if not valid:
             return PoseResult(False, IDENTITY, len(corners.ids), error, corners.method)
+        self._last_fit = fit
         return PoseResult(True, pose, len(corners.ids), error, corners.method, sigma)
 
     def _refine(
@@ -274,15 +276,16 @@ class PoseEstimator:
     ) -> DenseFit | None:
         """The dense fit, if it converged and agrees with the corners."""
         corner_rms = _rms(self.camera, pose, objects, corners.image)
-        seed = pose
-        # A still tag: the last refined pose is a far better start than the corners.
+        fit = None
+        # A still tag: the last fit is a far better start than the corners.
         if (
-            self.last is not None
+            self._last_fit is not None
             and self.frames_since_valid == 0
             and _rms(self.camera, self.last, objects, corners.image) <= corner_rms + 0.05
         ):
-            seed = self.last
-        fit = self._dense.refine(gray, seed, corners.ids)
+            fit = self._dense.refine(gray, self.last, corners.ids, self._last_fit.photometric)
+        if fit is None:
+            fit = self._dense.refine(gray, pose, corners.ids)
         limit = max(self.settings.max_dense_disagreement_px, 1.5 * corner_rms)
         if fit is None or _rms(self.camera, fit.camera_T_tag, objects, corners.image) > limit:
             return None
