@@ -48,10 +48,11 @@ class TrackerSettings:
     dense_iterations: int = 6
     dense_stride: int = 3  # 1 in n pixels near the print's edges takes part
     max_dense_disagreement_px: float = 0.5  # RMS, dense pose against the corners
-    # A frame is valid only if the fit predicts this 1-sigma or less on every signal axis:
-    # an error of 0.05 is then a 4-sigma event.
-    max_sigma_mm: float = 0.0125
-    max_sigma_deg: float = 0.0125
+    # A frame is valid only if the fit predicts this 1-sigma or less on every signal axis.
+    # The prediction runs 1.5-2.4x the noise measured at rest, so an error of 0.05 is then
+    # a 5-sigma event or rarer.
+    max_sigma_mm: float = 0.015
+    max_sigma_deg: float = 0.015
     image_blur_px: float = 0.8  # optical blur (Gaussian sigma) the template is matched to
 
 
