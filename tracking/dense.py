@@ -76,16 +76,13 @@ class DenseRefiner:
         self.cells = _cells(*self.cuts)
         self.margin_mm = 0.25 * spec.square_mm  # the printed white strip around the squares
         self.px_per_mm = px_per_mm
-        self.maps = _template_maps(variant, px_per_mm, image_blur_px, self.margin_mm)
+        maps = _template_maps(variant, px_per_mm, image_blur_px, self.margin_mm)
         # remap interpolates up to four channels at once
         self.tables = {
-            ALL: [
-                np.ascontiguousarray(self.maps[:, :, :3]),
-                np.ascontiguousarray(self.maps[:, :, 3:6]),
-            ],
-            SLOPE: [np.ascontiguousarray(self.maps[:, :, 6:9])],
+            ALL: [np.ascontiguousarray(maps[:, :, :3]), np.ascontiguousarray(maps[:, :, 3:6])],
+            SLOPE: [np.ascontiguousarray(maps[:, :, 6:9])],
         }
-        self.steepest = float(self.maps[:, :, 6].max())
+        self.steepest = float(maps[:, :, 6].max())
         self.stride = stride
         self.normalised = _normalised_pixel_grid(self.camera).reshape(-1, 2)
         m = self.margin_mm
@@ -110,7 +107,7 @@ class DenseRefiner:
         smaller than what the occluder leaves, and the tilt hangs on the tag's extent.
         """
         pixels = self._pixels(camera_T_tag, ids)
-        fit = self._fit(gray, camera_T_tag, pixels, INITIAL_LIGHT if light is None else light)
+        fit = self._fit(gray, camera_T_tag, pixels, light)
         if fit is None or len(ids) == len(self.corners):
             return fit
         clean = self._explained_cells(gray, fit)
@@ -118,20 +115,21 @@ class DenseRefiner:
         return self._fit(gray, fit.camera_T_tag, grown, fit.photometric) or fit
 
     def _fit(
-        self, gray: np.ndarray, seed: np.ndarray, pixels: np.ndarray, photometric: np.ndarray
+        self, gray: np.ndarray, seed: np.ndarray, pixels: np.ndarray, light: np.ndarray | None
     ) -> DenseFit | None:
-        """Gauss-Newton from `seed` on the given pixels (flat indices) of the image. Unless
-        `photometric` comes from a fit, the first step is unweighted (far from the fit every
-        edge pixel looks an outlier) and its covariance not one to report (its residuals
-        come before the light was fitted)."""
-        warm = photometric is not INITIAL_LIGHT
+        """Gauss-Newton from `seed` on the given pixels (flat indices) of the image, from a
+        fit's `light` if given. Without it the first step is unweighted (far from the fit
+        every edge pixel looks an outlier) and its covariance not one to report (its
+        residuals come before the light was fitted)."""
+        warm = light is not None
         values = gray.ravel()[pixels].astype(float)
         unclipped = (values > SATURATED[0]) & (values < SATURATED[1])
         if unclipped.sum() < MIN_PIXELS:
             return None
         values = values[unclipped]
         rays = np.c_[self.normalised[pixels[unclipped]], np.ones(len(values))]
-        pose, photometric = seed.copy(), photometric.copy()
+        pose = seed.copy()
+        photometric = (light if warm else INITIAL_LIGHT).copy()
         for iteration in range(self.iterations):
             jacobian, residual = _linearise(pose, rays, self._sample, values, photometric)
             solved = _robust_step(jacobian, residual, robust=warm or iteration > 0)
@@ -151,10 +149,10 @@ class DenseRefiner:
         """Per cell (plus a last False for the margin): few of its pixels are outliers of the
         fit, so nothing hides it."""
         pixels = self._pixels_on_edges(fit.camera_T_tag, None)
-        rays = np.c_[self.normalised[pixels], np.ones(len(pixels))]
-        values = gray.ravel()[pixels].astype(float)
-        _, residual = _linearise(fit.camera_T_tag, rays, self._sample, values, fit.photometric)
-        cells = self._cell_of(_plane_points(fit.camera_T_tag, self.normalised[pixels]))
+        plane = _plane_points(fit.camera_T_tag, self.normalised[pixels])
+        seen_print, _ = _seen_print(self._sample(plane), fit.photometric)
+        residual = gray.ravel()[pixels] - seen_print
+        cells = self._cell_of(plane)
         counted = cells >= 0
         outlier = np.abs(residual[counted]) > OUTLIER_SIGMAS * fit.residual_scale
         size = len(self.cells)
@@ -315,14 +313,15 @@ def _linearise(
     origin, d = _rays_in_tag(camera_T_tag, rays)
     a, b = d[:, 0] / d[:, 2], d[:, 1] / d[:, 2]
     x, y = origin[0] - origin[2] * a, origin[1] - origin[2] * b
-    s, sx, sy, sxx, sxy, syy = sample(np.column_stack([x, y]))
-    offset, gain, cxx, cxy, cyy = photometric
-    blur = 0.5 * (cxx * sxx + cyy * syy) + cxy * sxy
-    residual = values - (offset + gain * (s + blur))
+    samples = sample(np.column_stack([x, y]))
+    predicted, blurred = _seen_print(samples, photometric)
+    residual = values - predicted
+    s, sx, sy, sxx, sxy, syy = samples
+    gain = photometric[1]
     along_ray = gain * (a * sx + b * sy)  # grey change per unit q_z
     jacobian = np.empty((len(s), 11))
     jacobian[:, 0] = 1.0
-    jacobian[:, 1] = s + blur
+    jacobian[:, 1] = blurred
     jacobian[:, 2] = 0.5 * gain * sxx
     jacobian[:, 3] = gain * sxy
     jacobian[:, 4] = 0.5 * gain * syy
@@ -333,6 +332,17 @@ def _linearise(
     jacobian[:, 9] = -along_ray * x
     jacobian[:, 10] = gain * (sx * y - sy * x)
     return jacobian, residual
+
+
+def _seen_print(
+    samples: list[np.ndarray], photometric: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The grey levels the camera should see, and the print with the blur change applied,
+    from S and its derivatives at the pixels' plane points."""
+    s, _, _, sxx, sxy, syy = samples
+    offset, gain, cxx, cxy, cyy = photometric
+    blurred = s + 0.5 * (cxx * sxx + cyy * syy) + cxy * sxy
+    return offset + gain * blurred, blurred
 
 
 def _robust_step(

@@ -9,8 +9,9 @@ The corners give a pose by IPPE (of its two planar solutions the one that reproj
 better, ties broken by closeness to the last or nominal pose) and Levenberg-Marquardt.
 Dense refinement (`tracking.dense`) then fits the pose to the image pixels themselves over
 the part of the board known to be unoccluded, which uses every edge pixel instead of a few
-corners. A frame is valid only with enough well-spread corners, a small reprojection error
-and a pose near the nominal one; an invalid frame carries no pose.
+corners. A frame is valid only with enough well-spread corners, a small reprojection error,
+a pose near the nominal one and a dense fit that predicts a small error for the signal; an
+invalid frame carries no pose.
 """
 
 from __future__ import annotations
