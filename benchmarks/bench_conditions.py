@@ -6,7 +6,8 @@ model did not make, and on real photographs turned by known camera rotations.
 Generators (`tests/tracking_fixtures/generators.py`): `warp`, OpenCV's own board picture
 warped through the lens model into an 8x finer camera, blurred there and area-averaged;
 `vtk`, the tag as a textured decal on a lit plate rendered by VTK through the camera's K
-(3x window, area-averaged), the path of exports' camera_view.png.
+(6x window, area-averaged; a lens's distortion by resampling that pinhole render), the
+path of exports' camera_view.png.
 Per row: valid share, RMS and worst error (translation mm | rotation deg, over the axes),
 for ours and for plain OpenCV (detectBoard + IPPE + LM) on the same frames, the
 Cramer-Rao bound of the signal for that row's noise, blur and board, our RMS over it, the
@@ -84,7 +85,7 @@ def cramer_rao(variant: Variant, condition: Condition) -> np.ndarray:
     jacobian, _ = _linearise(pose, rays, dense._sample, np.zeros(len(pixels)), light,
                              dense._light_xy)  # fmt: skip
     pose_block = np.linalg.inv(jacobian.T @ jacobian)[-6:, -6:] * condition.noise**2
-    return estimator._signal_sigma(pose_block) / estimator.settings.sigma_scale
+    return estimator._signal_sigma(pose_block)
 
 
 def summary(errors: list[np.ndarray]) -> tuple[float, float, float, float]:
@@ -97,11 +98,6 @@ def summary(errors: list[np.ndarray]) -> tuple[float, float, float, float]:
 
 
 GENERATORS = {"warp": warp_frame, "vtk": vtk_frame}
-# VTK renders through a pinhole (no k1); 2 s a frame, so fewer rows. Its occluder is a grey
-# sheet lying on the tag, lit and shaded like the plate.
-VTK_ROWS = ("noise 0.5", "noise 1.5", "noise 3", "noise 5", "blur 0.4", "blur 1.5",
-            "contrast 60", "gradient 30 %", "gamma 1.25", "JPEG 70", "motion 3 px",
-            "occlusion 40 %")  # fmt: skip
 
 
 def run_row(
@@ -141,47 +137,71 @@ def run_row(
 
 
 def photo_rows(turns: int, seed: int) -> list[str]:
-    """Each photo turned by random camera rotations up to 2 deg: rotation error of ours and
-    OpenCV against the known R, from each one's own pose on the unturned photo."""
+    """Each photo turned by random camera rotations R of 0.2-2 deg: each method's rotation
+    error against the known R, from its own mean pose of the board over the turned frames.
+
+    The mean, not the pose on the unturned photo: every turned frame is resampled, which
+    blurs it a little, and the unturned one is not; a pose bias that changes with the blur
+    would count as error of every pair. The mean takes out 1 / n of the error's variance;
+    the RMS is scaled back by sqrt(n / (n - 1)).
+    """
     rng = np.random.default_rng(seed)
     camera = photo_camera()
-    from tracking.geometry import rotation_angle_deg
     from tracking.pose import TrackerSettings
 
     lines = []
     for path in photo_paths():
         gray = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
-        base_cv = opencv_pose(photo_variant(np.eye(4)).board, camera, gray)
-        if base_cv is None:
+        rest = opencv_pose(photo_variant(np.eye(4)).board, camera, gray)
+        if rest is None:
             lines.append(f"| {path.name} | OpenCV finds no board |")
             continue
-        variant = photo_variant(base_cv)
+        variant = photo_variant(rest)
         estimator = PoseEstimator(variant, TrackerSettings(template_px_per_mm=4.0))
-        # Both poses of a pair from images resampled alike: the photo warped by R = I.
-        unturned = rotate_photo(gray, camera, np.eye(3))
-        base = estimator.estimate(unturned)
-        base_cv = opencv_pose(variant.board, camera, unturned)
-        ours, cv, valid = [], [], 0
+        ours, cv = [], []  # (R, the tag's rotation seen, its 1-sigma in deg or None)
         for _ in range(turns):
             axis = rng.normal(size=3)
-            rotation = cv2.Rodrigues(axis / np.linalg.norm(axis) * np.radians(rng.uniform(0.2, 2)))[
-                0
-            ]
+            angle = np.radians(rng.uniform(0.2, 2))
+            rotation = cv2.Rodrigues(axis / np.linalg.norm(axis) * angle)[0]
             turned = rotate_photo(gray, camera, rotation)
             result = estimator.estimate(turned)
+            if result.valid:
+                ours.append((rotation, result.camera_T_tag[:3, :3], result.signal_sigma[3:]))
             pose = opencv_pose(variant.board, camera, turned)
-            if pose is not None and base_cv is not None:
-                cv.append(rotation_angle_deg(pose[:3, :3] @ base_cv[:3, :3].T @ rotation.T))
-            if result.valid and base.valid:
-                valid += 1
-                seen = result.camera_T_tag[:3, :3] @ base.camera_T_tag[:3, :3].T
-                ours.append(rotation_angle_deg(seen @ rotation.T))
-        rms = lambda e: np.sqrt(np.mean(np.square(e))) if e else np.nan  # noqa: E731
+            if pose is not None:
+                cv.append((rotation, pose[:3, :3], None))
+        error, z = _turn_errors(ours)
+        cv_error, _ = _turn_errors(cv)
         lines.append(
-            f"| {path.name} | {valid / turns:.0%} | {rms(ours):.4f} | "
-            f"{max(ours) if ours else np.nan:.4f} | {len(cv) / turns:.0%} | {rms(cv):.4f} |"
+            f"| {path.name} | {len(ours) / turns:.0%} | {_rms(error):.4f} | "
+            f"{error.max() if len(error) else np.nan:.4f} | {np.mean(z) if len(z) else np.nan:.0%} | "
+            f"{len(cv) / turns:.0%} | {_rms(cv_error):.4f} |"
         )
     return lines
+
+
+def _turn_errors(seen: list) -> tuple[np.ndarray, np.ndarray]:
+    """Rotation error (deg) of each frame against R times the mean pose, and whether each
+    axis of it is within 4 of the frame's sigmas (where given)."""
+    if len(seen) < 2:
+        return np.zeros(0), np.zeros(0)
+    # the chordal mean of R^T * seen: the board's pose in the unturned camera
+    u, _, vt = np.linalg.svd(sum(rotation.T @ tag for rotation, tag, _ in seen))
+    mean = u @ np.diag([1.0, 1.0, np.linalg.det(u @ vt)]) @ vt
+    vectors = np.array([
+        np.degrees(cv2.Rodrigues((rotation @ mean).T @ tag)[0].ravel())
+        for rotation, tag, _ in seen
+    ])  # fmt: skip
+    within = [
+        np.all(np.abs(v) <= 4 * s)
+        for v, (_, _, s) in zip(vectors, seen, strict=True)
+        if s is not None
+    ]
+    return np.linalg.norm(vectors, axis=1) * np.sqrt(len(seen) / (len(seen) - 1)), np.array(within)
+
+
+def _rms(errors: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.square(errors)))) if len(errors) else np.nan
 
 
 def main() -> int:
@@ -218,16 +238,15 @@ def main() -> int:
     wanted = [part.strip() for part in args.rows.split(",") if part.strip()]
     for generator in args.generators.split(","):
         for seed, row in enumerate(ROWS):
-            if generator == "vtk" and row.name not in VTK_ROWS:
-                continue
             if wanted and not any(part in row.name for part in wanted):
                 continue
             print(run_row(variant, row, args.frames, seed, generator), flush=True)
     if photo_paths() and not args.no_photos:
         print(
-            "\n| photo | ours valid | ours rotation RMS deg | worst | OpenCV valid | OpenCV RMS |"
+            "\n| photo | ours valid | ours rotation RMS deg | worst | within 4 sigma | "
+            "OpenCV valid | OpenCV RMS |"
         )
-        print("|" + "---|" * 6)
+        print("|" + "---|" * 7)
         for line in photo_rows(args.turns, 99):
             print(line, flush=True)
     return 0

@@ -58,6 +58,7 @@ EDGE_BAND = 0.2  # of the steepest slope: a band of +-1.8 blur sigmas around eac
 ALL, SLOPE = "all", "slope"  # channel sets of the template tables
 MIN_NOISE = 1.0  # grey levels: below it the residuals are model error, not noise to weigh
 SATURATED = (1, 254)  # grey levels outside which a pixel is clipped
+TILE_PX = 16  # image px: the tiles whose pixels' errors the covariance takes as one
 
 
 @dataclass(frozen=True)
@@ -233,7 +234,7 @@ class DenseRefiner:
             if solved is None:
                 return None
             step = np.zeros(LIGHT + 6)
-            step[FREE], covariance, scale = solved
+            step[FREE], inverse, scale, root = solved
             photometric += step[:LIGHT]
             pose = pose @ _exp(step[LIGHT:])
             # Near the fit steps shrink over tenfold per iteration: what is left is under
@@ -244,10 +245,22 @@ class DenseRefiner:
             )
             if converged and (warm or iteration > 0):
                 break
+        # the residuals after the last step, to first order
+        residual = residual - free @ step[FREE]
+        tiles = self._tiles_of(pixels[unclipped] if len(values) < len(pixels) else pixels)
+        covariance = _tile_covariance(free, residual, root, inverse, tiles)
         return DenseFit(
             pose, covariance[-6:, -6:], photometric, scale, bool(converged),
             self._blur_seen(photometric),
         )  # fmt: skip
+
+    def _tiles_of(self, pixels: np.ndarray) -> np.ndarray:
+        """The TILE_PX x TILE_PX image tile of each pixel (flat indices), numbered 0.. in
+        the order they first appear."""
+        width = self.camera.width
+        across = -(-width // TILE_PX)
+        tiles = (pixels // width // TILE_PX) * across + (pixels % width) // TILE_PX
+        return np.unique(tiles, return_inverse=True)[1]
 
     def _rays_of(self, pixels: np.ndarray) -> np.ndarray:
         """Homogeneous rays (N, 3, contiguous columns) of pixels; kept for the last set."""
@@ -627,12 +640,14 @@ def _print_slope(photometric: np.ndarray, blurred: np.ndarray, xy: np.ndarray) -
 
 def _robust_step(
     jacobian: np.ndarray, residual: np.ndarray, robust: bool
-) -> tuple[np.ndarray, np.ndarray, float] | None:
-    """Gauss-Newton step, with Huber weights from the residuals if `robust`, the covariance
-    of the unknowns and the residuals' robust sigma; None if the system is singular."""
+) -> tuple[np.ndarray, np.ndarray, float, np.ndarray] | None:
+    """Gauss-Newton step, with Huber weights from the residuals if `robust`: the step, the
+    inverse of the weighted normal matrix, the residuals' robust sigma and the square roots
+    of the weights; None if the system is singular."""
     size = np.abs(residual)
     scale = max(1.4826 * _median(size), MIN_NOISE)
     rows = jacobian.T  # (unknowns, N): contiguous when `jacobian` is a transposed view
+    root = np.ones(len(residual))
     if robust:  # Huber: 1 within HUBER_K sigmas, falling as 1 / |r| beyond
         root = np.sqrt(np.minimum((HUBER_K * scale) / np.maximum(size, 1e-300), 1.0))
         rows, residual = rows * root, residual * root  # sqrt(W): J^T W J is one A A^T
@@ -643,7 +658,30 @@ def _robust_step(
     step = inverse @ (rows @ residual)
     if not np.all(np.isfinite(step)):
         return None
-    return step, scale**2 * inverse, scale
+    return step, inverse, scale, root
+
+
+def _tile_covariance(
+    jacobian: np.ndarray,
+    residual: np.ndarray,
+    root: np.ndarray,
+    inverse: np.ndarray,
+    tiles: np.ndarray,
+) -> np.ndarray:
+    """Covariance of the unknowns from the residuals themselves, tile by tile: the sandwich
+    H^-1 (sum over tiles of g g^T) H^-1, g a tile's summed score J^T W r.
+
+    The textbook sigma^2 H^-1 holds for independent pixels. Neighbours are not: blur,
+    demosaicing and JPEG correlate their noise, and the model's own error (print texture,
+    sharpening halos, a blur of another shape) runs along whole edges. Pixels of different
+    tiles are close to independent, so the spread of the tiles' scores measures what the
+    pose really scatters by, model error included, with no factor tuned to one camera.
+    """
+    weighted = root * root * residual
+    count = int(tiles.max()) + 1
+    scores = np.stack([np.bincount(tiles, row * weighted, count) for row in jacobian.T])
+    middle = scores @ scores.T * (count / max(count - 1, 1))
+    return inverse @ middle @ inverse
 
 
 def _median(values: np.ndarray) -> float:

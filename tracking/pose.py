@@ -74,10 +74,6 @@ class TrackerSettings:
     image_blur_px: float = 0.8  # optical blur (Gaussian sigma) the template starts from
     adapt_blur: bool = True  # rebuild the template when the fits see another blur
     blur_tolerance_px: float = 0.1
-    # The fit's covariance assumes independent pixels; blur, demosaicing and JPEG correlate
-    # neighbours and the model's own error is not noise. Measured on the benchmark's
-    # generators and the real photos, this makes 99 % of valid frames fall within 4 sigma.
-    sigma_scale: float = 1.5
 
 
 @dataclass(frozen=True)
@@ -535,7 +531,7 @@ class PoseEstimator:
         """1-sigma of the 6D signal (mm, deg) from the tag pose's covariance: the connector
         sees a tag pose step through the lever from tag to connector."""
         signal = self._tag_to_connector @ covariance @ self._tag_to_connector.T
-        sigma = self.settings.sigma_scale * np.sqrt(np.clip(np.diag(signal), 0.0, None))
+        sigma = np.sqrt(np.clip(np.diag(signal), 0.0, None))
         return np.concatenate([sigma[:3], np.degrees(sigma[3:])])
 
     def _well_spread(self, ids: np.ndarray) -> bool:

@@ -10,7 +10,7 @@ noise, JPEG, motion blur, occlusion) are applied as a camera would, in `Conditio
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import cv2
@@ -22,6 +22,11 @@ from tracking.geometry import make_transform
 from tracking.variant import Variant
 
 FINE = 8  # fine pixels per camera pixel, each way
+# Gaussian sigma (fine px) the board picture is smoothed by before the fine camera samples
+# it at pixel centres; the optics' blur is lessened to match. Point samples of the sharp
+# picture alias: edges near a pixel row or column snap to the fine grid, which put the pose
+# of some frames 0.03 mm off (0.004 mm at 16x; smoothed at 8x, the same).
+ANTI_ALIAS_FINE_PX = 0.5
 MIN_SOURCE_PX_PER_MM = 100.0  # the board picture: finer than the fine camera at 90 mm
 PLATE_GREY = 110.0  # the tag plate around the printed margin
 _REPO = Path(__file__).resolve().parents[2]
@@ -57,15 +62,17 @@ def condition_camera(camera: CameraModel, condition: Condition) -> CameraModel:
     return CameraModel(camera.name, camera.width, camera.height, camera.camera_matrix, dist)
 
 
-def source_px_per_mm(spec: BoardSpec, margin_mm: float) -> float:
-    """A resolution at which every square, bit cell and margin is a whole number of pixels:
-    OpenCV rounds them otherwise, shifting edges by up to half a picture pixel (a false
-    tilt of 0.01-0.02 deg on a 3 x 3 board)."""
+def source_px_per_mm(
+    spec: BoardSpec, margin_mm: float, minimum: float = MIN_SOURCE_PX_PER_MM
+) -> float:
+    """A resolution, at least `minimum`, at which every square, bit cell and margin is a
+    whole number of pixels: OpenCV rounds them otherwise, shifting edges by up to half a
+    picture pixel (a false tilt of 0.01-0.02 deg on a 3 x 3 board)."""
     lengths = [spec.square_mm, spec.bit_cell_mm, (spec.square_mm - spec.marker_mm) / 2, margin_mm]
-    for k in range(int(MIN_SOURCE_PX_PER_MM), 2000):
+    for k in range(int(minimum), 2000):
         if all(abs(v * k - round(v * k)) < 1e-6 for v in lengths):
             return float(k)
-    return 4 * MIN_SOURCE_PX_PER_MM
+    return 4 * minimum
 
 
 def _board_picture(spec: BoardSpec, margin_mm: float) -> tuple[np.ndarray, float]:
@@ -88,11 +95,9 @@ def warp_frame(
     """8-bit grey frame of the variant's board at `camera_T_tag` under `condition`."""
     spec = variant.board
     margin = 0.5 * spec.square_mm
-    key = (spec, margin)
-    if key not in _PICTURES:
-        _PICTURES[key] = _board_picture(spec, margin)
-    picture, px_per_mm = _PICTURES[key]
     camera = condition_camera(variant.camera, condition)
+    fine_px_per_mm = FINE * camera.camera_matrix[0, 0] / camera_T_tag[2, 3]
+    picture, px_per_mm = _smoothed_picture(spec, margin, fine_px_per_mm)
     scene = np.full((camera.height * FINE, camera.width * FINE), PLATE_GREY, np.float32)
     box = _fine_box(camera, camera_T_tag, spec, margin, condition)
     if box is not None:
@@ -128,7 +133,22 @@ def warp_frame(
             reflectance < 0, PLATE_GREY, condition.black + contrast * reflectance
         )
     scene *= 1.0 - condition.gradient * np.linspace(0.0, 1.0, scene.shape[1])[None, :]
-    return finish(scene, condition, rng, FINE)
+    optics = np.sqrt(max(condition.blur_px**2 - (ANTI_ALIAS_FINE_PX / FINE) ** 2, 0.0))
+    return finish(scene, replace(condition, blur_px=optics), rng, FINE)
+
+
+def _smoothed_picture(
+    spec: BoardSpec, margin_mm: float, fine_px_per_mm: float
+) -> tuple[np.ndarray, float]:
+    """The board picture smoothed by ANTI_ALIAS_FINE_PX at the fine camera's scale (fine px
+    per mm at the tag), and its px per mm."""
+    if (spec, margin_mm) not in _PICTURES:
+        _PICTURES[spec, margin_mm] = _board_picture(spec, margin_mm)
+    picture, px_per_mm = _PICTURES[spec, margin_mm]
+    sigma = round(ANTI_ALIAS_FINE_PX * px_per_mm / fine_px_per_mm, 2)
+    if (spec, margin_mm, sigma) not in _PICTURES:
+        _PICTURES[spec, margin_mm, sigma] = cv2.GaussianBlur(picture, (0, 0), sigma)
+    return _PICTURES[spec, margin_mm, sigma], px_per_mm
 
 
 def _fine_box(camera, camera_T_tag, spec, margin, condition):
@@ -155,7 +175,9 @@ def finish(
     if condition.blur_px > 0:
         grey = cv2.GaussianBlur(grey, (0, 0), condition.blur_px * fine)
     if condition.motion_px > 0:
-        length = int(round(condition.motion_px * fine))
+        # odd, so the smear is centred on the frame's pose (mid-exposure): an even kernel
+        # shifts the image by half a fine pixel (0.01 mm at the tag)
+        length = int(round(condition.motion_px * fine)) | 1
         kernel = np.full((1, length), 1.0 / length, np.float32)
         grey = cv2.filter2D(grey, -1, kernel)
     height, width = grey.shape
@@ -172,8 +194,12 @@ def finish(
 
 # --- VTK ---------------------------------------------------------------------------------
 
-VTK_FINE = 3  # the window is this many times the camera's size, area-averaged down
-VTK_PX_PER_MM = 40.0  # the decal's texture
+# The window is this many times the camera's size, area-averaged down. VTK samples the
+# decal's texture at window pixel centres, without mipmaps: at 3x the default tag's pose came
+# out 0.02-0.09 mm / 0.02-0.04 deg off on noise-free frames, changing with the texture's
+# resolution (aliasing); at 6x 0.01 mm / 0.005 deg, as the warp generator's.
+VTK_FINE = 6
+VTK_MIN_PX_PER_MM = 60.0  # the decal's texture: above the window's ~48 px/mm at 90 mm
 
 
 def vtk_frame(
@@ -192,11 +218,12 @@ def vtk_frame(
     margin = 0.5 * spec.square_mm
     key = ("vtk", spec, margin)
     if key not in _PICTURES:
-        saved = _PICTURES.get(key)
-        size = (int(round((spec.width_mm + 2 * margin) * VTK_PX_PER_MM)),
-                int(round((spec.height_mm + 2 * margin) * VTK_PX_PER_MM)))  # fmt: skip
-        saved = make_board(spec).generateImage(size, marginSize=int(round(margin * VTK_PX_PER_MM)))
-        _PICTURES[key] = saved
+        px_per_mm = source_px_per_mm(spec, margin, VTK_MIN_PX_PER_MM)
+        size = (int(round((spec.width_mm + 2 * margin) * px_per_mm)),
+                int(round((spec.height_mm + 2 * margin) * px_per_mm)))  # fmt: skip
+        _PICTURES[key] = make_board(spec).generateImage(
+            size, marginSize=int(round(margin * px_per_mm))
+        )
     picture = _PICTURES[key]
     flange_T_tag = variant.flange_T_camera @ camera_T_tag
     rotation, origin = flange_T_tag[:3, :3], flange_T_tag[:3, 3]
@@ -221,9 +248,29 @@ def vtk_frame(
         path = Path(folder) / "frame.png"
         render_pngs([Scene(meshes, path, view, decals=[decal])])
         rendered = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE).astype(np.float32)
+    if np.any(variant.camera.dist_coeffs):
+        map_x, map_y = _pinhole_maps(k, variant.camera.dist_coeffs, size)
+        rendered = cv2.remap(rendered, map_x, map_y, cv2.INTER_LINEAR,
+                             borderMode=cv2.BORDER_REPLICATE)  # fmt: skip
     grey = condition.black + (condition.white - condition.black) * rendered / 255.0
     grey *= 1.0 - condition.gradient * np.linspace(0.0, 1.0, grey.shape[1])[None, :]
     return finish(grey, condition, rng, VTK_FINE)
+
+
+def _pinhole_maps(
+    k: np.ndarray, dist_coeffs: np.ndarray, size: tuple[int, int]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Where each pixel of the distorted fine camera sits in VTK's pinhole render: VTK has
+    no lens distortion, so the distorted view is the pinhole one resampled along each
+    pixel's undistorted ray (exact for any depth, like the warp generator's lens)."""
+    key = ("pinhole", k.tobytes(), np.asarray(dist_coeffs, float).tobytes(), size)
+    if key not in _PICTURES:
+        cols, rows = np.meshgrid(np.arange(size[0], dtype=np.float32),
+                                 np.arange(size[1], dtype=np.float32))  # fmt: skip
+        points = np.stack([cols.ravel(), rows.ravel()], axis=1).reshape(-1, 1, 2)
+        ideal = cv2.undistortPoints(points, k, dist_coeffs, P=k).reshape(size[1], size[0], 2)
+        _PICTURES[key] = (ideal[..., 0].copy(), ideal[..., 1].copy())
+    return _PICTURES[key]
 
 
 def _occluder(spec: BoardSpec, margin: float, condition: Condition, flange_T_tag: np.ndarray):
