@@ -40,6 +40,7 @@ def test_frames_of_another_renderer_at_noise_3_are_valid_and_right():
                 _signal(variant, result.camera_T_tag, variant.flange_T_connector_rest) - truth
             )
     assert len(errors) >= 0.95 * frames
+    assert not estimator._dense.blur_held  # the fits follow the blur
     errors = np.abs(np.array(errors))
     assert errors[:, :3].max() < 0.05 and errors[:, 3:].max() < 0.05, errors.max(axis=0).round(3)
 
@@ -83,6 +84,7 @@ def test_real_photo_turned_by_a_known_rotation_gives_that_rotation():
     rotation = cv2.Rodrigues(np.radians([0.8, -1.2, 0.5]).reshape(3, 1))[0]
     turned = estimator.estimate(rotate_photo(gray, camera, rotation))
     assert turned.valid
+    assert estimator._dense.blur_held  # the photo's residuals are the model's error
     seen = turned.camera_T_tag[:3, :3] @ base.camera_T_tag[:3, :3].T
     assert rotation_angle_deg(seen @ rotation.T) < 0.05
 

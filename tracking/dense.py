@@ -12,7 +12,8 @@ The light is fitted too, per frame: offset, gain, a gain gradient across the tag
 light) and a mid-tone bend (a gamma other than 1). Three more unknowns absorb a blur other
 than the template's (motion blur, defocus): a change dC of the blur's covariance changes S
 by (dC : grad grad S) / 2, to first order; `blur_px` of a fit turns it into the blur seen,
-which the caller uses to rebuild the template when it is far off (`set_blur`).
+which the caller uses to rebuild the template when it is far off (`set_blur`), or holds
+at zero (`blur_held`) when the residuals are the model's error rather than the blur.
 Residuals get Huber weights, so a glint or an occluder's blurred edge cannot pull the
 pose, and saturated pixels are left out, since clipping breaks the linear light model.
 The first fit uses the cells the detection vouches for (all of them when every corner was
@@ -42,6 +43,7 @@ INITIAL_LIGHT = np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
 LIGHT = len(INITIAL_LIGHT)
 GRADIENT = slice(3, 5)  # the gain gradient: from the flat print, held in the fit
 FREE = np.r_[0:3, 5 : LIGHT + 6]  # the unknowns the Gauss-Newton steps
+BLUR_HELD = np.r_[0:3, LIGHT : LIGHT + 6]  # ... while the blur change is held at zero
 FLAT_BAND = 0.01  # of the steepest slope: print this flat says nothing of the pose
 FLAT_EVERY = 7  # 1 in this many flat pixels (of those the stride keeps) fits the light
 OUTLIER_SIGMAS = 3.0
@@ -101,6 +103,7 @@ class DenseRefiner:
         self.centre = np.array([spec.width_mm, spec.height_mm]) / 2.0
         self.distance_scale = max(float(variant.camera_T_tag_rest[2, 3]) / 90.0, 1.0)
         self._texture: np.ndarray | None = None
+        self.blur_held = False  # the fits keep the blur change at zero (the caller decides)
         self.set_blur(image_blur_px)
         self.stride = stride
         self.normalised = _normalised_pixel_grid(self.camera).reshape(-1, 2)
@@ -223,17 +226,18 @@ class DenseRefiner:
         pose = seed.copy()
         photometric = (light if warm else INITIAL_LIGHT).copy()
         photometric[GRADIENT] = gradient
+        unknowns = BLUR_HELD if self.blur_held else FREE
         converged = False
         for iteration in range(self.iterations):
             jacobian, residual = _linearise(
                 pose, rays, self._sample, values, photometric, self._light_xy
             )
-            free = jacobian.T[FREE].T  # a view of contiguous rows, one per unknown
+            free = jacobian.T[unknowns].T  # a view of contiguous rows, one per unknown
             solved = _robust_step(free, residual, robust=warm or iteration > 0)
             if solved is None:
                 return None
             step = np.zeros(LIGHT + 6)
-            step[FREE], covariance, scale = solved
+            step[unknowns], covariance, scale = solved
             photometric += step[:LIGHT]
             pose = pose @ _exp(step[LIGHT:])
             # Near the fit steps shrink over tenfold per iteration: what is left is under

@@ -40,6 +40,9 @@ MIN_BLUR_PX, MAX_BLUR_PX = 0.3, 4.0  # the template's blur stays within these
 MIN_FEATURES = 3
 MARKER_CORNER_PX = 2.5
 BLUR_FOLLOW = 0.3  # weight of each new frame in the running blur
+# Residuals above this share of the print's contrast are the model's error, not noise: the
+# warp and VTK frames stay below 5 %, real photos of prints 9-15 % (see `_held_blur`).
+MODEL_ERROR_SHARE = 0.07
 
 
 @dataclass(frozen=True)
@@ -68,7 +71,7 @@ class TrackerSettings:
     max_sigma_deg: float | None = None
     # The fit's robust residual sigma may be at most this many times the frame's own noise
     # plus max_model_error of the print's contrast (print texture, JPEG ringing, blur
-    # shape; real photos of prints reach 7 %): a wrong pose leaves residuals of 30 % or more.
+    # shape; real photos of prints reach 10 %): a wrong pose leaves residuals of 30 % or more.
     max_residual_ratio: float = 3.0
     max_model_error: float = 0.2
     image_blur_px: float = 0.8  # optical blur (Gaussian sigma) the template starts from
@@ -516,6 +519,8 @@ class PoseEstimator:
         """
         if fit is None or not self.settings.adapt_blur:
             return fit
+        if self._dense.blur_held:  # its fits see the template's blur: nothing to follow
+            return self._held_blur(gray, fit, ids, markers)
         first = self._blur_running is None
         for _ in range(3 if first else 1):
             seen = fit.blur_px
@@ -529,7 +534,31 @@ class PoseEstimator:
             light = fit.photometric.copy()
             light[5:] = 0.0  # the new template holds the blur change
             fit = self._dense.refine(gray, fit.camera_T_tag, ids, light, markers) or fit
-        return fit
+        return self._held_blur(gray, fit, ids, markers)
+
+    def _held_blur(
+        self, gray: np.ndarray, fit: DenseFit, ids: np.ndarray, markers: np.ndarray
+    ) -> DenseFit:
+        """The fit again on the starting template with its blur change held at zero, when
+        the residuals are the model's error (MODEL_ERROR_SHARE); the blur is fitted again
+        from the frame after one whose held fit is within it.
+
+        On real photos the error is the staircase of edges sharper than a pixel (aliased)
+        and a print whose edges lie up to 0.4 mm off its nominal grid. The blur fitted to
+        that sharpens the template to the staircase, and the tilt then moves with each
+        frame's resampling (0.02 deg on the photos turned by known rotations); a template
+        blurrier than the edges spreads the fit evenly over the pixels around them.
+        """
+        held = fit.residual_scale > MODEL_ERROR_SHARE * 255.0 * abs(fit.photometric[1])
+        if held == self._dense.blur_held:
+            return fit
+        self._dense.blur_held = held
+        if not held:
+            return fit
+        self._dense.set_blur(self.settings.image_blur_px)
+        light = fit.photometric.copy()
+        light[5:] = 0.0
+        return self._dense.refine(gray, fit.camera_T_tag, ids, light, markers) or fit
 
     def _signal_sigma(self, covariance: np.ndarray) -> np.ndarray:
         """1-sigma of the 6D signal (mm, deg) from the tag pose's covariance: the connector
