@@ -52,10 +52,10 @@ def test_known_deformations_come_out_without_bias():
         assert np.abs(error[3:]).max() < 0.01, f"step {step}: {error.round(4)}"
 
 
-def test_predicted_sigma_is_a_close_upper_bound_of_the_noise():
-    """Each valid frame carries the 1-sigma its fit predicts for the signal. Over frames at
-    rest it must not promise better than the spread actually seen, nor be uselessly
-    cautious: it is scaled by residuals that also hold the model's own mismatch."""
+def test_predicted_sigma_matches_the_spread_over_frames():
+    """Each valid frame carries the 1-sigma its fit measures for the signal. Over frames at
+    rest it must neither promise better than the spread actually seen nor be uselessly
+    cautious (24 frames: a spread is known to about 15 %)."""
     variant = example_variant()
     estimator = PoseEstimator(variant)
     options = RenderOptions(blur_px=0.8, noise_sigma=2.0)
@@ -68,7 +68,7 @@ def test_predicted_sigma_is_a_close_upper_bound_of_the_noise():
     predicted = np.median([result.signal_sigma for result in results], axis=0)
     measured = signals.std(axis=0, ddof=1)
     ratio = measured / predicted
-    assert np.all((ratio > 1 / 3) & (ratio < 1.25)), ratio.round(2)
+    assert np.all((ratio > 0.6) & (ratio < 1.4)), ratio.round(2)
 
 
 def test_occluded_tag_is_refined_on_everything_the_occluder_leaves():
