@@ -23,12 +23,14 @@ from tracking.geometry import rotation_angle_deg
 from tracking.pose import PoseEstimator, TrackerSettings
 
 
-def test_frames_of_another_renderer_at_noise_3_are_valid_and_right():
-    """At least 95 % valid and every valid frame within 0.05 mm and 0.05 deg."""
+def test_frames_of_another_renderer_at_noise_3_are_valid_right_and_within_their_sigma():
+    """At least 95 % valid, every valid frame within 0.05 mm and 0.05 deg, and within 4 of
+    its own reported sigmas on every axis (the sigma is measured from the frame's residuals,
+    so a frame whose error it does not explain fails)."""
     variant = _variant()
     rng = np.random.default_rng(3)
     estimator = PoseEstimator(variant)
-    frames, errors = 12, []
+    frames, errors, sigmas = 12, [], []
     for _ in range(frames):
         truth = rng.uniform(-1.0, 1.0, 6) * [1.0, 1.0, 1.0, 1.5, 1.5, 1.5]
         image = warp_frame(
@@ -39,10 +41,13 @@ def test_frames_of_another_renderer_at_noise_3_are_valid_and_right():
             errors.append(
                 _signal(variant, result.camera_T_tag, variant.flange_T_connector_rest) - truth
             )
+            sigmas.append(result.signal_sigma)
     assert len(errors) >= 0.95 * frames
     assert not estimator._dense.blur_held  # the fits follow the blur
     errors = np.abs(np.array(errors))
     assert errors[:, :3].max() < 0.05 and errors[:, 3:].max() < 0.05, errors.max(axis=0).round(3)
+    z = errors / np.array(sigmas)
+    assert z.max() < 4.0, z.max(axis=0).round(1)
 
 
 @pytest.mark.parametrize("side", ["right", "top"])

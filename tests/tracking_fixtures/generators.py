@@ -75,8 +75,10 @@ def source_px_per_mm(
     return 4 * minimum
 
 
-def _board_picture(spec: BoardSpec, margin_mm: float) -> tuple[np.ndarray, float]:
-    px_per_mm = source_px_per_mm(spec, margin_mm)
+def _board_picture(
+    spec: BoardSpec, margin_mm: float, minimum_px_per_mm: float
+) -> tuple[np.ndarray, float]:
+    px_per_mm = source_px_per_mm(spec, margin_mm, minimum_px_per_mm)
     size = (
         int(round((spec.width_mm + 2 * margin_mm) * px_per_mm)),
         int(round((spec.height_mm + 2 * margin_mm) * px_per_mm)),
@@ -97,7 +99,7 @@ def warp_frame(
     margin = 0.5 * spec.square_mm
     camera = condition_camera(variant.camera, condition)
     fine_px_per_mm = FINE * camera.camera_matrix[0, 0] / camera_T_tag[2, 3]
-    picture, px_per_mm = _smoothed_picture(spec, margin, fine_px_per_mm)
+    picture, px_per_mm = _smoothed_picture(spec, margin, fine_px_per_mm, MIN_SOURCE_PX_PER_MM)
     scene = np.full((camera.height * FINE, camera.width * FINE), PLATE_GREY, np.float32)
     box = _fine_box(camera, camera_T_tag, spec, margin, condition)
     if box is not None:
@@ -133,22 +135,30 @@ def warp_frame(
             reflectance < 0, PLATE_GREY, condition.black + contrast * reflectance
         )
     scene *= 1.0 - condition.gradient * np.linspace(0.0, 1.0, scene.shape[1])[None, :]
-    optics = np.sqrt(max(condition.blur_px**2 - (ANTI_ALIAS_FINE_PX / FINE) ** 2, 0.0))
-    return finish(scene, replace(condition, blur_px=optics), rng, FINE)
+    return finish(scene, _less_blur(condition, FINE), rng, FINE)
 
 
 def _smoothed_picture(
-    spec: BoardSpec, margin_mm: float, fine_px_per_mm: float
+    spec: BoardSpec, margin_mm: float, fine_px_per_mm: float, minimum_px_per_mm: float
 ) -> tuple[np.ndarray, float]:
-    """The board picture smoothed by ANTI_ALIAS_FINE_PX at the fine camera's scale (fine px
-    per mm at the tag), and its px per mm."""
-    if (spec, margin_mm) not in _PICTURES:
-        _PICTURES[spec, margin_mm] = _board_picture(spec, margin_mm)
-    picture, px_per_mm = _PICTURES[spec, margin_mm]
+    """The board picture (reflectance 0..1, at least `minimum_px_per_mm`) smoothed by
+    ANTI_ALIAS_FINE_PX at the fine camera's scale (fine px per mm at the tag), and its px
+    per mm."""
+    key = (spec, margin_mm, minimum_px_per_mm)
+    if key not in _PICTURES:
+        _PICTURES[key] = _board_picture(spec, margin_mm, minimum_px_per_mm)
+    picture, px_per_mm = _PICTURES[key]
     sigma = round(ANTI_ALIAS_FINE_PX * px_per_mm / fine_px_per_mm, 2)
-    if (spec, margin_mm, sigma) not in _PICTURES:
-        _PICTURES[spec, margin_mm, sigma] = cv2.GaussianBlur(picture, (0, 0), sigma)
-    return _PICTURES[spec, margin_mm, sigma], px_per_mm
+    smoothed = (*key, sigma)
+    if smoothed not in _PICTURES:
+        _PICTURES[smoothed] = cv2.GaussianBlur(picture, (0, 0), sigma)
+    return _PICTURES[smoothed], px_per_mm
+
+
+def _less_blur(condition: Condition, fine: int) -> Condition:
+    """The condition with its optics' blur lessened by the picture's smoothing."""
+    optics = np.sqrt(max(condition.blur_px**2 - (ANTI_ALIAS_FINE_PX / fine) ** 2, 0.0))
+    return replace(condition, blur_px=optics)
 
 
 def _fine_box(camera, camera_T_tag, spec, margin, condition):
@@ -197,7 +207,8 @@ def finish(
 # The window is this many times the camera's size, area-averaged down. VTK samples the
 # decal's texture at window pixel centres, without mipmaps: at 3x the default tag's pose came
 # out 0.02-0.09 mm / 0.02-0.04 deg off on noise-free frames, changing with the texture's
-# resolution (aliasing); at 6x 0.01 mm / 0.005 deg, as the warp generator's.
+# resolution (aliasing). At 6x, with the texture smoothed as the warp generator's picture,
+# 0.002-0.006 mm.
 VTK_FINE = 6
 VTK_MIN_PX_PER_MM = 60.0  # the decal's texture: above the window's ~48 px/mm at 90 mm
 
@@ -216,22 +227,18 @@ def vtk_frame(
 
     spec = variant.board
     margin = 0.5 * spec.square_mm
-    key = ("vtk", spec, margin)
-    if key not in _PICTURES:
-        px_per_mm = source_px_per_mm(spec, margin, VTK_MIN_PX_PER_MM)
-        size = (int(round((spec.width_mm + 2 * margin) * px_per_mm)),
-                int(round((spec.height_mm + 2 * margin) * px_per_mm)))  # fmt: skip
-        _PICTURES[key] = make_board(spec).generateImage(
-            size, marginSize=int(round(margin * px_per_mm))
-        )
-    picture = _PICTURES[key]
+    window_px_per_mm = VTK_FINE * variant.camera.camera_matrix[0, 0] / camera_T_tag[2, 3]
+    picture, _ = _smoothed_picture(spec, margin, window_px_per_mm, VTK_MIN_PX_PER_MM)
+    picture = np.rint(255.0 * picture).astype(np.uint8)
     flange_T_tag = variant.flange_T_camera @ camera_T_tag
     rotation, origin = flange_T_tag[:3, :3], flange_T_tag[:3, 3]
-    top_left = origin + rotation @ [-margin, -margin, -0.01]  # a hair in front of the plate
+    top_left = origin + rotation @ [-margin, -margin, 0.0]  # the decal is the tag's plane
     width, height = spec.width_mm + 2 * margin, spec.height_mm + 2 * margin
     plate = trimesh.creation.box((width + 12.0, height + 12.0, 2.0))
     plate.apply_transform(
-        flange_T_tag @ _translation([width / 2 - margin, height / 2 - margin, 1.0])
+        # its face behind the decal: a decal 0.01 mm in front read as 0.01 mm of dz, and at
+        # 0.01 mm behind the depth buffer let the plate through in places
+        flange_T_tag @ _translation([width / 2 - margin, height / 2 - margin, 1.1])
     )
     k = variant.camera.camera_matrix.copy()
     k[:2] *= VTK_FINE
@@ -254,7 +261,7 @@ def vtk_frame(
                              borderMode=cv2.BORDER_REPLICATE)  # fmt: skip
     grey = condition.black + (condition.white - condition.black) * rendered / 255.0
     grey *= 1.0 - condition.gradient * np.linspace(0.0, 1.0, grey.shape[1])[None, :]
-    return finish(grey, condition, rng, VTK_FINE)
+    return finish(grey, _less_blur(condition, VTK_FINE), rng, VTK_FINE)
 
 
 def _pinhole_maps(
