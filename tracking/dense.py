@@ -120,6 +120,7 @@ class DenseRefiner:
         self._selection: tuple[bytes, np.ndarray, np.ndarray] | None = None
         self._lattices: dict[int, np.ndarray] = {}  # stride: its lattice over the frame
         self._rays: tuple[np.ndarray, np.ndarray] | None = None
+        self._tiles: tuple[np.ndarray, np.ndarray, int, int] | None = None
 
     def set_blur(self, image_blur_px: float) -> None:
         """Rebuild the template for an optical blur (Gaussian sigma, image px)."""
@@ -252,19 +253,22 @@ class DenseRefiner:
         # the residuals after the last step, to first order
         residual = residual - free @ step[unknowns]
         tiles = self._tiles_of(pixels[unclipped] if len(values) < len(pixels) else pixels)
-        covariance = _tile_covariance(free, residual, root, inverse, tiles)
         return DenseFit(
-            pose, covariance[-6:, -6:], photometric, scale, bool(converged),
-            self._blur_seen(photometric),
+            pose, _pose_covariance(free.T, residual, root, inverse, *tiles), photometric,
+            scale, bool(converged), self._blur_seen(photometric),
         )  # fmt: skip
 
-    def _tiles_of(self, pixels: np.ndarray) -> np.ndarray:
-        """The TILE_PX x TILE_PX image tile of each pixel (flat indices), numbered 0.. in
-        the order they first appear."""
-        width = self.camera.width
-        across = -(-width // TILE_PX)
-        tiles = (pixels // width // TILE_PX) * across + (pixels % width) // TILE_PX
-        return np.unique(tiles, return_inverse=True)[1]
+    def _tiles_of(self, pixels: np.ndarray) -> tuple[np.ndarray, int, int]:
+        """The TILE_PX x TILE_PX image tile of each pixel (flat indices), how many tiles the
+        frame has and how many hold a pixel; kept for the last pixel set."""
+        if self._tiles is None or self._tiles[0] is not pixels:
+            width, height = self.camera.width, self.camera.height
+            across = -(-width // TILE_PX)
+            tiles = (pixels // width // TILE_PX) * across + (pixels % width) // TILE_PX
+            total = across * -(-height // TILE_PX)
+            held = np.count_nonzero(np.bincount(tiles, minlength=total))
+            self._tiles = (pixels, tiles, total, held)
+        return self._tiles[1:]
 
     def _rays_of(self, pixels: np.ndarray) -> np.ndarray:
         """Homogeneous rays (N, 3, contiguous columns) of pixels; kept for the last set."""
@@ -665,15 +669,19 @@ def _robust_step(
     return step, inverse, scale, root
 
 
-def _tile_covariance(
-    jacobian: np.ndarray,
+def _pose_covariance(
+    rows: np.ndarray,
     residual: np.ndarray,
     root: np.ndarray,
     inverse: np.ndarray,
     tiles: np.ndarray,
+    total: int,
+    held: int,
 ) -> np.ndarray:
-    """Covariance of the unknowns from the residuals themselves, tile by tile: the sandwich
-    H^-1 (sum over tiles of g g^T) H^-1, g a tile's summed score J^T W r.
+    """Covariance of the pose (the last 6 unknowns) from the residuals themselves, tile by
+    tile: the sandwich H^-1 (sum over tiles of g g^T) H^-1, g a tile's summed score
+    J^T W r, of which only the pose's rows are formed (`rows` is J^T, unknowns x pixels;
+    `tiles` numbers each pixel's tile among `total`, `held` of them holding a pixel).
 
     The textbook sigma^2 H^-1 holds for independent pixels. Neighbours are not: blur,
     demosaicing and JPEG correlate their noise, and the model's own error (print texture,
@@ -681,11 +689,9 @@ def _tile_covariance(
     tiles are close to independent, so the spread of the tiles' scores measures what the
     pose really scatters by, model error included, with no factor tuned to one camera.
     """
-    weighted = root * root * residual
-    count = int(tiles.max()) + 1
-    scores = np.stack([np.bincount(tiles, row * weighted, count) for row in jacobian.T])
-    middle = scores @ scores.T * (count / max(count - 1, 1))
-    return inverse @ middle @ inverse
+    pull = (inverse[-6:] @ rows) * (root * root * residual)  # each pixel's pull on the pose
+    scores = np.stack([np.bincount(tiles, row, total) for row in pull])
+    return scores @ scores.T * (held / max(held - 1, 1))
 
 
 def _median(values: np.ndarray) -> float:
