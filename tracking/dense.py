@@ -114,7 +114,6 @@ class DenseRefiner:
                                  [spec.width_mm + m, spec.height_mm + m, 0],
                                  [-m, spec.height_mm + m, 0]], dtype=float)  # fmt: skip
         self._selection: tuple[bytes, np.ndarray, np.ndarray] | None = None
-        self._lattices: dict[int, np.ndarray] = {}  # stride: its lattice over the frame
         self._rays: tuple[np.ndarray, np.ndarray] | None = None
 
     def set_blur(self, image_blur_px: float) -> None:
@@ -418,11 +417,10 @@ class DenseRefiner:
         outline = project(self.camera, camera_T_tag, self.outline)
         c0, r0 = np.maximum(np.floor(outline.min(axis=0)).astype(int) - BOX_PAD_PX, 0)
         c1, r1 = np.minimum(np.ceil(outline.max(axis=0)).astype(int) + BOX_PAD_PX, [width, height])
-        if stride not in self._lattices:
-            rows, cols = np.mgrid[0:height, 0:width]
-            self._lattices[stride] = (rows + cols) % stride == 0
-        rows, cols = np.nonzero(self._lattices[stride][r0:r1, c0:c1])
-        return (rows + r0) * width + (cols + c0)
+        rows = np.arange(r0, r1)
+        # each row's lattice columns, from its first one: (row + col) % stride == 0
+        cols = (c0 + (-(rows + c0)) % stride)[:, None] + np.arange(0, max(c1 - c0, 0), stride)
+        return (rows[:, None] * width + cols)[cols < c1]
 
     def _plane_of(self, camera_T_tag: np.ndarray, pixels: np.ndarray) -> np.ndarray:
         """`_plane_points` of pixels (flat indices), as (N, 2) with contiguous columns."""
