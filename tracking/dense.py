@@ -43,7 +43,7 @@ LIGHT = len(INITIAL_LIGHT)
 GRADIENT = slice(3, 5)  # the gain gradient: from the flat print, held in the fit
 FREE = np.r_[0:3, 5 : LIGHT + 6]  # the unknowns the Gauss-Newton steps
 FLAT_BAND = 0.01  # of the steepest slope: print this flat says nothing of the pose
-FLAT_EVERY = 7  # 1 in this many flat pixels (of those the stride keeps) fits the light
+FLAT_EVERY = 7  # 1 in this many of the box's flat pixels fits the light, whatever the stride
 OUTLIER_SIGMAS = 3.0
 MAX_OUTLIER_SHARE = 0.05  # of a cell's pixels: above it, something covers part of the cell
 # ... and above this, something covers it. Unhidden cells of frames from other renderers
@@ -53,9 +53,10 @@ GROW_ROUNDS = 3  # fits on the cells the last one explains, after the first
 MIN_CELL_PIXELS = 4
 REMAP_ROW = 1024
 RESELECT_PX = 0.25
+SELECTIONS_KEPT = 4  # pixel selections kept: a partly hidden tag's use two a frame
 BOX_PAD_PX = 2
 EDGE_BAND = 0.2  # of the steepest slope: a band of +-1.8 blur sigmas around each edge
-ALL, SLOPE = "all", "slope"  # channel sets of the template tables
+ALL, SLOPE = "all", "slope"  # channel sets of the template tables: to fit, to choose pixels
 MIN_NOISE = 1.0  # grey levels: below it the residuals are model error, not noise to weigh
 SATURATED = (1, 254)  # grey levels outside which a pixel is clipped
 
@@ -71,6 +72,17 @@ class DenseFit:
     residual_scale: float  # robust sigma of the residuals, grey levels
     converged: bool = True  # the last step was below the convergence limits
     blur_px: float = 0.0  # optical blur (Gaussian sigma, image px) the fit saw
+
+
+@dataclass(frozen=True)
+class _Selection:
+    """The pixels of a fit at one pose (flat indices): those on the print's edges, and
+    those on flat print that fit the light, with the light gradient's design there
+    (`_light_design`)."""
+
+    edges: np.ndarray
+    flat: np.ndarray
+    design: np.ndarray | None
 
 
 class DenseRefiner:
@@ -113,7 +125,8 @@ class DenseRefiner:
         self.outline = np.array([[-m, -m, 0], [spec.width_mm + m, -m, 0],
                                  [spec.width_mm + m, spec.height_mm + m, 0],
                                  [-m, spec.height_mm + m, 0]], dtype=float)  # fmt: skip
-        self._selection: tuple[bytes, np.ndarray, np.ndarray] | None = None
+        # `_selected`'s last few, by `_key`: their outline (image px) and selection
+        self._selections: dict[bytes, tuple[np.ndarray, _Selection]] = {}
         self._rays: tuple[np.ndarray, np.ndarray] | None = None
 
     def set_blur(self, image_blur_px: float) -> None:
@@ -123,15 +136,13 @@ class DenseRefiner:
             self._texture = _texture(self.variant, self.px_per_mm, self.margin_mm)
         maps = _template_maps(self.variant, self._texture, self.px_per_mm, image_blur_px)
         # remap interpolates up to four channels at once: S and its derivatives in two
-        # tables of three, the slope (to choose pixels) alone
+        # tables of three, S with the slope (to choose pixels) in one of two
         self.tables = {
             ALL: [np.ascontiguousarray(maps[:, :, :3]), np.ascontiguousarray(maps[:, :, 3:6])],
-            SLOPE: [np.ascontiguousarray(maps[:, :, 6])],
+            SLOPE: [np.ascontiguousarray(maps[:, :, [0, 6]])],
         }
         self.steepest = float(maps[:, :, 6].max())
-        self._selection = None
-        self._design: tuple[np.ndarray, np.ndarray | None] | None = None
-        self._flat: tuple[bytes, np.ndarray, tuple[np.ndarray, np.ndarray]] | None = None
+        self._selections = {}
 
     def refine(
         self,
@@ -156,27 +167,24 @@ class DenseRefiner:
         """
         whole = len(ids) == len(self.corners)
         markers = _no_markers(markers)
-        pixels = self._pixels(camera_T_tag, ids, markers)
-        flat = self._flat_pixels(camera_T_tag, ids, markers)
-        gradient = self._light_gradient(gray, *flat)
-        fit = self._fit(gray, camera_T_tag, pixels, light, gradient)
+        selection = self._selected(camera_T_tag, ids, markers)
+        fit = self._fit(gray, camera_T_tag, selection, light)
         if fit is None or whole:
             return fit
         fitted = self._seen_cells(ids, markers)
+        every = np.arange(len(self.corners))
         for _ in range(GROW_ROUNDS):
-            clean, hidden = self._explained_cells(gray, fit, fitted)
-            if not hidden:  # the whole-tag pixels and light, chosen as with every corner seen
-                every = np.arange(len(self.corners))
-                grown = self._pixels(fit.camera_T_tag, every)
-                gradient = self._light_gradient(gray, *self._flat_pixels(fit.camera_T_tag, every))
-                return self._fit(gray, fit.camera_T_tag, grown, fit.photometric, gradient) or fit
+            # the whole-tag pixels and light, chosen as with every corner seen
+            whole_tag = self._selected(fit.camera_T_tag, every)
+            clean, hidden = self._explained_cells(gray, fit, fitted, whole_tag)
+            if not hidden:
+                return self._fit(gray, fit.camera_T_tag, whole_tag, fit.photometric) or fit
             if np.array_equal(clean, fitted):
                 break
             fitted = clean
-            grown = self._pixels_on_edges(fit.camera_T_tag, clean)
-            # the light across the cells now fitted: a gain off on far edges shifts them
-            gradient = self._light_gradient(gray, *self._flat_in(fit.camera_T_tag, clean))
-            fit = self._fit(gray, fit.camera_T_tag, grown, fit.photometric, gradient) or fit
+            # with the light across the cells now fitted: a gain off on far edges shifts them
+            grown = self._select(fit.camera_T_tag, clean)
+            fit = self._fit(gray, fit.camera_T_tag, grown, fit.photometric) or fit
         return fit
 
     def noise(
@@ -190,8 +198,12 @@ class DenseRefiner:
         pixel against the mean of its four neighbours, which is (5/4) sigma^2 for white
         noise. Flat print has no edge to model, so this owns nothing of the fit's error."""
         width = self.camera.width
-        pixels, _ = self._flat_pixels(camera_T_tag, ids, _no_markers(markers))
-        pixels = pixels[self._inner[pixels]]
+        markers = _no_markers(markers)
+        # flat print alone: on a lattice of its own when no fit's selection is at hand
+        selection = self._kept(camera_T_tag, self._key(ids, markers)) or self._select(
+            camera_T_tag, self._vouched(ids, markers), FLAT_EVERY
+        )
+        pixels = selection.flat[self._inner[selection.flat]]
         if len(pixels) < MIN_PIXELS // 4:
             return MIN_NOISE
         image = gray.ravel()
@@ -204,15 +216,15 @@ class DenseRefiner:
         self,
         gray: np.ndarray,
         seed: np.ndarray,
-        pixels: np.ndarray,
+        selection: _Selection,
         light: np.ndarray | None,
-        gradient: np.ndarray,
     ) -> DenseFit | None:
-        """Gauss-Newton from `seed` on the given pixels (flat indices) of the image, from a
-        fit's `light` if given. Without it the first step is unweighted (far from the fit
-        every edge pixel looks an outlier) and its covariance not one to report (its
-        residuals come before the light was fitted)."""
+        """Gauss-Newton from `seed` on the selection's edge pixels of the image, with the
+        light gradient of its flat ones, from a fit's `light` if given. Without it the first
+        step is unweighted (far from the fit every edge pixel looks an outlier) and its
+        covariance not one to report (its residuals come before the light was fitted)."""
         warm = light is not None
+        pixels = selection.edges
         values = gray.ravel()[pixels].astype(float)
         unclipped = (values > SATURATED[0]) & (values < SATURATED[1])
         if unclipped.sum() < MIN_PIXELS:
@@ -221,7 +233,7 @@ class DenseRefiner:
         rays = self._rays_of(pixels[unclipped] if len(values) < len(pixels) else pixels)
         pose = seed.copy()
         photometric = (light if warm else INITIAL_LIGHT).copy()
-        photometric[GRADIENT] = gradient
+        photometric[GRADIENT] = self._light_gradient(gray, selection)
         converged = False
         for iteration in range(self.iterations):
             jacobian, residual = _linearise(
@@ -254,49 +266,35 @@ class DenseRefiner:
             self._rays = (pixels, self.rays[:, pixels].T)
         return self._rays[1]
 
-    def _light_gradient(
-        self, gray: np.ndarray, pixels: np.ndarray, plane: np.ndarray
-    ) -> np.ndarray:
-        """The gain gradient (x, y per tag width), from flat print alone.
+    def _light_gradient(self, gray: np.ndarray, selection: _Selection) -> np.ndarray:
+        """The gain gradient (x, y per tag width), from the selection's flat print alone.
 
         Fitted with the pose on edge pixels, a gradient trades with a tilt (both shift the
         edges in proportion across the tag); flat print is blind to the pose, and in the
         Gauss-Newton it would only dilute the edges, so it is fitted apart, first.
         """
-        if len(pixels) < MIN_PIXELS // 4:
-            return np.zeros(2)
-        design = self._flat_design(plane)
+        design = selection.design
         if design is None:
             return np.zeros(2)  # the gradient acts on white print: too little of it to tell
-        values = gray.ravel()[pixels].astype(float)
-        weights = np.ones(len(values))
-        for _ in range(3):  # a glint or an occluder on the flat print must not tilt the light
-            # weighted least squares by its normal equations (4 unknowns, well conditioned)
-            weighted = design * (weights * weights)
-            try:
-                coef = np.linalg.solve(weighted @ design.T, weighted @ values)
-            except np.linalg.LinAlgError:
+        values = gray.ravel()[selection.flat].astype(float)
+        coef = _least_squares(design, values, np.ones(len(values)))
+        for _ in range(2):  # reweighted: a glint or an occluder on flat print must not tilt it
+            if coef is None:
                 return np.zeros(2)
             error = np.abs(values - coef @ design)
             scale = HUBER_K * max(1.4826 * _median(error), MIN_NOISE)
-            weights = 1.0 / np.maximum(error / scale, 1.0)
-        if abs(coef[1]) < 1e-6:
+            coef = _least_squares(design, values, 1.0 / np.maximum(error / scale, 1.0))
+        if coef is None or abs(coef[1]) < 1e-6:
             return np.zeros(2)
         return np.clip(coef[2:] / coef[1], -1.0, 1.0)
 
-    def _flat_design(self, plane: np.ndarray) -> np.ndarray | None:
-        """The light gradient's design (4, N): 1, S, S x, S y at flat-print plane points;
-        None with too little white or black print. Kept for the plane points last asked."""
-        cached = self._design
-        if cached is not None and cached[0] is plane:
-            return cached[1]
-        s = self._sample(plane)[0].astype(float)
+    def _light_design(self, s: np.ndarray, plane: np.ndarray) -> np.ndarray | None:
+        """The light gradient's design (4, N): 1, S, S x, S y from S at flat-print plane
+        points (N, 2); None with too little white or black print."""
         white = s > 128.0
-        design = None
-        if white.sum() >= MIN_PIXELS // 4 and (~white).sum() >= MIN_PIXELS // 4:
-            design = np.vstack([np.ones(len(s)), s, s * self._light_xy(plane).T])
-        self._design = (plane, design)
-        return design
+        if white.sum() < MIN_PIXELS // 4 or (~white).sum() < MIN_PIXELS // 4:
+            return None
+        return np.vstack([np.ones(len(s)), s, s * self._light_xy(plane).T])
 
     def _light_xy(self, plane: np.ndarray) -> np.ndarray:
         """Tag-plane points (N, 2) as the light gradient's coordinates: per tag width, 0 at
@@ -311,10 +309,11 @@ class DenseRefiner:
         return float(np.sqrt(max(seen_px2, 0.0)))
 
     def _explained_cells(
-        self, gray: np.ndarray, fit: DenseFit, seen: np.ndarray
+        self, gray: np.ndarray, fit: DenseFit, seen: np.ndarray, whole_tag: _Selection
     ) -> tuple[np.ndarray, bool]:
-        """Per cell (plus a last False for the margin): few of its pixels are outliers of the
-        fit, so nothing hides it; and whether any cell with enough pixels to tell is hidden.
+        """Per cell (plus a last False for the margin): few of its pixels (`whole_tag`'s,
+        chosen as with every corner seen) are outliers of the fit, so nothing hides it; and
+        whether any cell with enough pixels to tell is hidden.
 
         "Few" is MAX_OUTLIER_SHARE, or twice the median share of the cells the fit was on
         (`seen`), if more, next to a hidden cell: the occluder that hides one crosses its
@@ -322,10 +321,9 @@ class DenseRefiner:
         photos' sharpening halos and print texture, VTK's texture filtering), a cell far
         from any hidden one reaches 10-40 %, and the fit on the whole tag uses it as well.
         """
-        pixels = self._pixels_on_edges(fit.camera_T_tag, None)
-        plane = _plane_points(fit.camera_T_tag, self.normalised[pixels])
+        plane = self._plane_of(fit.camera_T_tag, whole_tag.edges)
         seen_print, _ = _seen_print(self._sample(plane), fit.photometric, self._light_xy(plane))
-        residual = gray.ravel()[pixels] - seen_print
+        residual = gray.ravel()[whole_tag.edges] - seen_print
         cells = self._cell_of(plane)
         counted = cells >= 0
         outlier = np.abs(residual[counted]) > OUTLIER_SIGMAS * fit.residual_scale
@@ -343,78 +341,82 @@ class DenseRefiner:
         clean = counted & (share <= limit)
         return np.append(clean, False), bool(np.any(hidden))
 
-    def _pixels(
+    def _selected(
         self, camera_T_tag: np.ndarray, ids: np.ndarray, markers: np.ndarray = ()
-    ) -> np.ndarray:
-        """Flat indices of the pixels that take part; kept while the tag moves less than
-        RESELECT_PX and the same corners (and markers) are seen (tracking at rest reuses
-        them)."""
+    ) -> _Selection:
+        """`_select` in the cells the detection vouches for when corners are missing; kept
+        while the tag moves less than RESELECT_PX and the same corners (and markers) are
+        seen (tracking at rest reuses it). One per set of corners: a partly hidden tag's
+        fits and noise use the vouched cells' and the whole tag's."""
         markers = _no_markers(markers)
-        outline = project(self.camera, camera_T_tag, self.outline)
         key = self._key(ids, markers)
-        if self._selection is not None:
-            last_key, last_outline, last_pixels = self._selection
-            if last_key == key and np.abs(last_outline - outline).max() < RESELECT_PX:
-                return last_pixels
-        seen = self._seen_cells(ids, markers) if len(ids) < len(self.corners) else None
-        pixels = self._pixels_on_edges(camera_T_tag, seen)
-        self._selection = (key, outline, pixels)
-        return pixels
+        kept = self._kept(camera_T_tag, key)
+        if kept is not None:
+            return kept
+        if len(self._selections) >= SELECTIONS_KEPT:
+            self._selections.clear()
+        selection = self._select(camera_T_tag, self._vouched(ids, markers))
+        self._selections[key] = (project(self.camera, camera_T_tag, self.outline), selection)
+        return selection
+
+    def _kept(self, camera_T_tag: np.ndarray, key: bytes) -> _Selection | None:
+        """The selection kept for `key`, if made within RESELECT_PX of this pose."""
+        if key not in self._selections:
+            return None
+        outline, selection = self._selections[key]
+        moved = np.abs(project(self.camera, camera_T_tag, self.outline) - outline).max()
+        return selection if moved < RESELECT_PX else None
+
+    def _vouched(self, ids: np.ndarray, markers: np.ndarray) -> np.ndarray | None:
+        """`_seen_cells` when corners are missing, else None (the whole tag)."""
+        return self._seen_cells(ids, markers) if len(ids) < len(self.corners) else None
 
     def _key(self, ids: np.ndarray, markers: np.ndarray) -> bytes:
         """What the pixel selections depend on: the markers only when corners are missing."""
         whole = len(ids) == len(self.corners)
         return ids.tobytes() + (b"" if whole else b"|" + markers.tobytes())
 
-    def _pixels_on_edges(self, camera_T_tag: np.ndarray, seen: np.ndarray | None) -> np.ndarray:
-        """Pixels whose centres see the print's slope: 1 in `stride` of the whole tag, or
-        all of those in the cells `seen`, if given.
+    def _select(
+        self, camera_T_tag: np.ndarray, seen: np.ndarray | None, stride: int | None = None
+    ) -> _Selection:
+        """Pixels whose centres see the print's slope, on a lattice of 1 in `stride` pixels
+        (by default the refiner's `stride` on the whole tag, every pixel in the cells
+        `seen`, if given); and 1 in FLAT_EVERY of those on flat print (in those cells), to
+        fit the light.
 
         Flat print says nothing about the pose. Choosing by where each pixel centre falls
         keeps the band around every edge symmetric: pixels on one side only would turn any
         blur mismatch into a shift of the edge.
         """
         # A lattice (blind to where the edges fall); a partly hidden tag needs all its pixels.
-        pixels = self._box_pixels(camera_T_tag, self.stride if seen is None else 1)
-        plane = self._plane_of(camera_T_tag, pixels)
-        keep = self._sample(plane, SLOPE)[0] > EDGE_BAND * self.steepest
-        if seen is not None:
-            keep &= seen[self._cell_of(plane)]
-        return pixels[keep]
-
-    def _flat_pixels(
-        self, camera_T_tag: np.ndarray, ids: np.ndarray, markers: np.ndarray = ()
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Flat indices of pixels on flat print, 1 in FLAT_EVERY, with their plane points
-        (N, 2); in the cells the detection vouches for when corners are missing. Kept as
-        long as `_pixels` keeps its selection."""
-        markers = _no_markers(markers)
-        outline = project(self.camera, camera_T_tag, self.outline)
-        key = self._key(ids, markers)
-        if self._flat is not None:
-            last_key, last_outline, last = self._flat
-            if last_key == key and np.abs(last_outline - outline).max() < RESELECT_PX:
-                return last
-        seen = self._seen_cells(ids, markers) if len(ids) < len(self.corners) else None
-        self._flat = (key, outline, self._flat_in(camera_T_tag, seen))
-        return self._flat[2]
-
-    def _flat_in(
-        self, camera_T_tag: np.ndarray, seen: np.ndarray | None
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """`_flat_pixels` in the cells `seen` (all of them if None), not kept."""
-        pixels = self._box_pixels(camera_T_tag, FLAT_EVERY)
+        if stride is None:
+            stride = self.stride if seen is None else 1
+        pixels = self._box_pixels(camera_T_tag, stride, seen)
         plane = self._plane_of(camera_T_tag, pixels)
         cells = self._cell_of(plane)
-        keep = (self._sample(plane, SLOPE)[0] < FLAT_BAND * self.steepest) & (cells >= 0)
         if seen is not None:
-            keep &= seen[cells]
-        return pixels[keep], plane[keep]
+            inside = seen[cells]
+            pixels, plane, cells = pixels[inside], plane[inside], cells[inside]
+        print_s, slope = self._sample(plane, SLOPE)
+        edges = slope > EDGE_BAND * self.steepest
+        flat = (slope < FLAT_BAND * self.steepest) & (cells >= 0)
+        flat[flat] = np.arange(np.count_nonzero(flat)) * stride % FLAT_EVERY < stride
+        design = self._light_design(print_s[flat].astype(float), plane[flat])
+        return _Selection(pixels[edges], pixels[flat], design)
 
-    def _box_pixels(self, camera_T_tag: np.ndarray, stride: int) -> np.ndarray:
-        """Flat indices of 1 in `stride` pixels (a diagonal lattice) of the tag's box."""
+    def _box_pixels(
+        self, camera_T_tag: np.ndarray, stride: int, seen: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Flat indices of 1 in `stride` pixels (a diagonal lattice) of the tag's box, or of
+        the box round the cells `seen`, if any."""
         width, height = self.camera.width, self.camera.height
-        outline = project(self.camera, camera_T_tag, self.outline)
+        corners = self.outline
+        if seen is not None and seen.any():
+            rectangles = self.cells[seen[:-1]].reshape(-1, 2)
+            low, high = rectangles.min(axis=0), rectangles.max(axis=0)
+            corners = np.array([[low[0], low[1], 0], [high[0], low[1], 0],
+                                [high[0], high[1], 0], [low[0], high[1], 0]])  # fmt: skip
+        outline = project(self.camera, camera_T_tag, corners)
         c0, r0 = np.maximum(np.floor(outline.min(axis=0)).astype(int) - BOX_PAD_PX, 0)
         c1, r1 = np.minimum(np.ceil(outline.max(axis=0)).astype(int) + BOX_PAD_PX, [width, height])
         rows = np.arange(r0, r1)
@@ -423,7 +425,8 @@ class DenseRefiner:
         return (rows[:, None] * width + cols)[cols < c1]
 
     def _plane_of(self, camera_T_tag: np.ndarray, pixels: np.ndarray) -> np.ndarray:
-        """`_plane_points` of pixels (flat indices), as (N, 2) with contiguous columns."""
+        """Where the rays of pixels (flat indices) meet the tag plane: (N, 2) mm with
+        contiguous columns."""
         h = np.linalg.inv(camera_T_tag[:3][:, [0, 1, 3]])  # image to plane
         u, v = self.rays[0, pixels], self.rays[1, pixels]
         w = h[2, 0] * u + h[2, 1] * v + h[2, 2]
@@ -442,10 +445,12 @@ class DenseRefiner:
 
     def _sample(self, plane: np.ndarray, channels: str = ALL) -> list[np.ndarray]:
         """S and its derivatives (per mm) at plane points (N, 2): [S, Sx, Sy, Sxx, Sxy, Syy]
-        for channels ALL (contiguous float64 arrays of N), [|grad S|] for SLOPE (float32)."""
+        for channels ALL (contiguous float64 arrays of N), [S, |grad S|] for SLOPE (float32,
+        S not corrected for the interpolation's overshoot)."""
         count = len(plane)
-        # remap wants maps shorter than 32767 on each side: lay the points out in rows.
-        coords = np.empty((2, -(-count // REMAP_ROW) * REMAP_ROW), np.float32)
+        # remap wants maps shorter than 32767 on each side, and not empty: lay the points
+        # out in rows, one at least.
+        coords = np.empty((2, max(-(-count // REMAP_ROW), 1) * REMAP_ROW), np.float32)
         coords[:, count:] = 0.0
         np.multiply(plane.T, self.px_per_mm, out=coords[:, :count], casting="unsafe")
         coords[:, :count] += self.margin_mm * self.px_per_mm - 0.5
@@ -453,10 +458,11 @@ class DenseRefiner:
         values = []
         for table in self.tables[channels]:
             sampled = cv2.remap(table, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-            if table.ndim == 2:
-                return [sampled.ravel()[:count]]
+            sampled = sampled.reshape(-1, table.shape[2])[:count].T
+            if channels == SLOPE:
+                return list(sampled)
             # one contiguous row per channel: the fit's arithmetic runs along them
-            values.extend(sampled.reshape(-1, table.shape[2])[:count].T.astype(float, order="C"))
+            values.extend(sampled.astype(float, order="C"))
         # Bilinear interpolation overshoots a curved S by f(1 - f) h^2 S'' / 2 per axis; the
         # curvature is at hand, so take it off (the pose's fixed point hangs on S itself).
         fu, fv = coords[:, :count] - np.floor(coords[:, :count])
@@ -534,13 +540,6 @@ def _normalised_pixel_grid(camera) -> np.ndarray:
     cols, rows = np.meshgrid(np.arange(camera.width, dtype=float), np.arange(camera.height))
     normalised = normalise(camera, np.stack([cols.ravel(), rows.ravel()], axis=1))
     return normalised.reshape(camera.height, camera.width, 2)
-
-
-def _plane_points(camera_T_tag: np.ndarray, rays: np.ndarray) -> np.ndarray:
-    """Where the rays (normalised image points, N x 2) meet the tag plane: (N, 2) mm."""
-    image_to_plane = np.linalg.inv(camera_T_tag[:3][:, [0, 1, 3]])  # the plane's homography
-    plane = rays @ image_to_plane[:, :2].T + image_to_plane[:, 2]
-    return plane[:, :2] / plane[:, 2:]
 
 
 def _rays_in_tag(camera_T_tag: np.ndarray, rays: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -642,6 +641,19 @@ def _robust_step(
     if not np.all(np.isfinite(step)):
         return None
     return step, scale**2 * inverse, scale
+
+
+def _least_squares(
+    design: np.ndarray, values: np.ndarray, weights: np.ndarray
+) -> np.ndarray | None:
+    """Coefficients of the design's rows (unknowns, N) that fit the values best with the
+    residuals scaled by `weights`, by the normal equations (a few unknowns, well
+    conditioned); None if singular."""
+    weighted = design * (weights * weights)
+    try:
+        return np.linalg.solve(weighted @ design.T, weighted @ values)
+    except np.linalg.LinAlgError:
+        return None
 
 
 def _median(values: np.ndarray) -> float:
