@@ -393,13 +393,12 @@ class DenseRefiner:
             stride = self.stride if seen is None else 1
         pixels = self._box_pixels(camera_T_tag, stride, seen)
         plane = self._plane_of(camera_T_tag, pixels)
-        cells = self._cell_of(plane)
         if seen is not None:
-            inside = seen[cells]
-            pixels, plane, cells = pixels[inside], plane[inside], cells[inside]
+            inside = seen[self._cell_of(plane)]
+            pixels, plane = pixels[inside], plane[inside]
         print_s, slope = self._sample(plane, SLOPE)
         edges = slope > EDGE_BAND * self.steepest
-        flat = (slope < FLAT_BAND * self.steepest) & (cells >= 0)
+        flat = (slope < FLAT_BAND * self.steepest) & self._in_cells(plane)
         flat[flat] = np.arange(np.count_nonzero(flat)) * stride % FLAT_EVERY < stride
         design = self._light_design(print_s[flat].astype(float), plane[flat])
         return _Selection(pixels[edges], pixels[flat], design)
@@ -440,8 +439,13 @@ class DenseRefiner:
         xs, ys = self.cuts
         ix = np.searchsorted(xs, points[:, 0]) - 1
         iy = np.searchsorted(ys, points[:, 1]) - 1
-        inside = (ix >= 0) & (ix < len(xs) - 1) & (iy >= 0) & (iy < len(ys) - 1)
-        return np.where(inside, iy * (len(xs) - 1) + ix, -1)
+        return np.where(self._in_cells(points), iy * (len(xs) - 1) + ix, -1)
+
+    def _in_cells(self, points: np.ndarray) -> np.ndarray:
+        """Whether each point is in a cell (not the outer margin), cheaper than `_cell_of`.
+        A point on a cut belongs to the cell before it."""
+        (xs, ys), x, y = self.cuts, points[:, 0], points[:, 1]
+        return (x > xs[0]) & (x <= xs[-1]) & (y > ys[0]) & (y <= ys[-1])
 
     def _sample(self, plane: np.ndarray, channels: str = ALL) -> list[np.ndarray]:
         """S and its derivatives (per mm) at plane points (N, 2): [S, Sx, Sy, Sxx, Sxy, Syy]
