@@ -294,7 +294,10 @@ class DenseRefiner:
         white = s > 128.0
         if white.sum() < MIN_PIXELS // 4 or (~white).sum() < MIN_PIXELS // 4:
             return None
-        return np.vstack([np.ones(len(s)), s, s * self._light_xy(plane).T])
+        design = np.empty((4, len(s)))  # C order: the least squares run along its rows
+        design[0], design[1] = 1.0, s
+        np.multiply(s, self._light_xy(plane).T, out=design[2:])
+        return design
 
     def _light_xy(self, plane: np.ndarray) -> np.ndarray:
         """Tag-plane points (N, 2) as the light gradient's coordinates: per tag width, 0 at
