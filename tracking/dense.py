@@ -43,7 +43,7 @@ LIGHT = len(INITIAL_LIGHT)
 GRADIENT = slice(3, 5)  # the gain gradient: from the flat print, held in the fit
 FREE = np.r_[0:3, 5 : LIGHT + 6]  # the unknowns the Gauss-Newton steps
 FLAT_BAND = 0.01  # of the steepest slope: print this flat says nothing of the pose
-FLAT_EVERY = 7  # 1 in this many of the box's flat pixels fits the light, whatever the stride
+FLAT_EVERY = 7  # 1 in this many of the box's flat pixels fits the light (at strides up to it)
 OUTLIER_SIGMAS = 3.0
 MAX_OUTLIER_SHARE = 0.05  # of a cell's pixels: above it, something covers part of the cell
 # ... and above this, something covers it. Unhidden cells of frames from other renderers
@@ -384,8 +384,8 @@ class DenseRefiner:
     ) -> _Selection:
         """Pixels whose centres see the print's slope, on a lattice of 1 in `stride` pixels
         (by default the refiner's `stride` on the whole tag, every pixel in the cells
-        `seen`, if given); and 1 in FLAT_EVERY of those on flat print (in those cells), to
-        fit the light.
+        `seen`, if given); and 1 in FLAT_EVERY of the box's pixels on flat print (in those
+        cells), to fit the light and measure the noise.
 
         Flat print says nothing about the pose. Choosing by where each pixel centre falls
         keeps the band around every edge symmetric: pixels on one side only would turn any
@@ -402,6 +402,7 @@ class DenseRefiner:
         print_s, slope = self._sample(plane, SLOPE)
         edges = slope > EDGE_BAND * self.steepest
         flat = (slope < FLAT_BAND * self.steepest) & self._in_cells(plane)
+        # `stride` in every FLAT_EVERY of the lattice's: the same share of the box at any stride
         flat[flat] = np.arange(np.count_nonzero(flat)) * stride % FLAT_EVERY < stride
         design = self._light_design(print_s[flat].astype(float), plane[flat])
         return _Selection(pixels[edges], pixels[flat], design)
