@@ -55,7 +55,7 @@ GROW_ROUNDS = 3  # fits on the cells the last one explains, after the first
 MIN_CELL_PIXELS = 4
 REMAP_ROW = 1024
 RESELECT_PX = 0.25
-SELECTIONS_KEPT = 4  # pixel selections kept: a partly hidden tag's use two a frame
+SELECTIONS_KEPT = 4  # pixel selections kept: a partly hidden tag's use up to three a frame
 BOX_PAD_PX = 2
 EDGE_BAND = 0.2  # of the steepest slope: a band of +-1.8 blur sigmas around each edge
 ALL, SLOPE = "all", "slope"  # channel sets of the template tables: to fit, to choose pixels
@@ -75,6 +75,7 @@ class DenseFit:
     residual_scale: float  # robust sigma of the residuals, grey levels
     converged: bool = True  # the last step was below the convergence limits
     blur_px: float = 0.0  # optical blur (Gaussian sigma, image px) the fit saw
+    noise: float = MIN_NOISE  # the frame's own noise (grey levels) on the fit's flat print
 
 
 @dataclass(frozen=True)
@@ -129,8 +130,10 @@ class DenseRefiner:
         self.outline = np.array([[-m, -m, 0], [spec.width_mm + m, -m, 0],
                                  [spec.width_mm + m, spec.height_mm + m, 0],
                                  [-m, spec.height_mm + m, 0]], dtype=float)  # fmt: skip
-        # `_selected`'s last few, by `_key`: their outline (image px) and selection
+        # `_selected`'s last few, by their cells: their outline (image px) and selection
         self._selections: dict[bytes, tuple[np.ndarray, _Selection]] = {}
+        # the cells the last `refine` on a partly hidden tag ended on, by `_key`
+        self._explained: dict[bytes, np.ndarray] = {}
         self._rays: tuple[np.ndarray, np.ndarray] | None = None
         self._tiles: tuple[np.ndarray, np.ndarray, int, int] | None = None
 
@@ -160,7 +163,7 @@ class DenseRefiner:
         """Refined camera_T_tag from the image, given the ids of the corners seen (and the
         board indices of the markers decoded, if any); None if too little of the tag can be
         used or the fit does not converge. `light` is a previous fit's `photometric`, when
-        `camera_T_tag` is that fit's pose (a still tag).
+        `camera_T_tag` is that fit's pose (a still tag) or near it (tracking).
 
         With corners missing, the fit on the cells the detection vouches for is followed by
         fits on every cell the last fit explains, until that set settles (GROW_ROUNDS at
@@ -169,46 +172,47 @@ class DenseRefiner:
         nothing is hidden, the final fit uses the whole-tag pixel set, as with all corners:
         a corner lost to glare must not switch the fit to other pixels (the pose jumped
         10-20 sigma between them).
+
+        Tracking a partly hidden tag (`light` given, the same corners and markers seen as
+        by the last refine, which found cells hidden), the first fit is on the cells that one
+        ended on: the occluder where it was. One round then follows it: when a cell that fit
+        used is hidden, the fit is made again without; cells no longer explained leave, and
+        cells explained again join, from the next frame on. A cell on the occluder's edge
+        comes and goes from frame to frame (its share of outliers is near the limit), so
+        settling every frame would fit twice.
         """
         whole = len(ids) == len(self.corners)
         markers = _no_markers(markers)
-        selection = self._selected(camera_T_tag, ids, markers)
+        key = self._key(ids, markers)
+        explained, self._explained = self._explained, {}  # the last refine's alone
+        tracked = explained.get(key) if light is not None else None
+        fitted = self._vouched(ids, markers) if tracked is None else tracked
+        selection = self._selected(camera_T_tag, fitted)
         fit = self._fit(gray, camera_T_tag, selection, light)
         if fit is None or whole:
             return fit
-        fitted = self._seen_cells(ids, markers)
-        every = np.arange(len(self.corners))
-        for _ in range(GROW_ROUNDS):
+        for _ in range(GROW_ROUNDS if tracked is None else 1):
             # the whole-tag pixels and light, chosen as with every corner seen
-            whole_tag = self._selected(fit.camera_T_tag, every)
+            whole_tag = self._selected(fit.camera_T_tag, None)
             clean, hidden = self._explained_cells(gray, fit, fitted, whole_tag)
-            if not hidden:
+            if not hidden.any():
                 return self._fit(gray, fit.camera_T_tag, whole_tag, fit.photometric) or fit
-            if np.array_equal(clean, fitted):
+            changed = clean != fitted if tracked is None else fitted & hidden
+            if not changed.any():
                 break
             fitted = clean
             # with the light across the cells now fitted: a gain off on far edges shifts them
-            grown = self._select(fit.camera_T_tag, clean)
+            grown = self._selected(fit.camera_T_tag, clean)
             fit = self._fit(gray, fit.camera_T_tag, grown, fit.photometric) or fit
+        self._explained = {key: clean}
         return fit
 
-    def noise(
-        self,
-        gray: np.ndarray,
-        camera_T_tag: np.ndarray,
-        ids: np.ndarray,
-        markers: np.ndarray | None = None,
-    ) -> float:
+    def _noise(self, gray: np.ndarray, flat: np.ndarray) -> float:
         """The frame's own noise (grey levels, 1-sigma): robust spread of each flat-print
         pixel against the mean of its four neighbours, which is (5/4) sigma^2 for white
         noise. Flat print has no edge to model, so this owns nothing of the fit's error."""
         width = self.camera.width
-        markers = _no_markers(markers)
-        # flat print alone: on a lattice of its own when no fit's selection is at hand
-        selection = self._kept(camera_T_tag, self._key(ids, markers)) or self._select(
-            camera_T_tag, self._vouched(ids, markers), FLAT_EVERY
-        )
-        pixels = selection.flat[self._inner[selection.flat]]
+        pixels = flat[self._inner[flat]]
         if len(pixels) < MIN_PIXELS // 4:
             return MIN_NOISE
         image = gray.ravel()
@@ -267,6 +271,7 @@ class DenseRefiner:
         return DenseFit(
             pose, _pose_covariance(free.T, residual, root, inverse, *tiles), photometric,
             scale, bool(converged), self._blur_seen(photometric),
+            self._noise(gray, selection.flat),
         )  # fmt: skip
 
     def _tiles_of(self, pixels: np.ndarray) -> tuple[np.ndarray, int, int]:
@@ -334,10 +339,10 @@ class DenseRefiner:
 
     def _explained_cells(
         self, gray: np.ndarray, fit: DenseFit, seen: np.ndarray, whole_tag: _Selection
-    ) -> tuple[np.ndarray, bool]:
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Per cell (plus a last False for the margin): few of its pixels (`whole_tag`'s,
         chosen as with every corner seen) are outliers of the fit, so nothing hides it; and
-        whether any cell with enough pixels to tell is hidden.
+        whether it is hidden (more than HIDDEN_SHARE are, with enough pixels to tell).
 
         "Few" is MAX_OUTLIER_SHARE, or twice the median share of the cells the fit was on
         (`seen`), if more, next to a hidden cell: the occluder that hides one crosses its
@@ -363,58 +368,48 @@ class DenseRefiner:
         near = cv2.dilate(hidden.reshape(grid).astype(np.uint8), np.ones((3, 3), np.uint8))
         limit = np.where(near.ravel() > 0, allowed, max(HIDDEN_SHARE, allowed))
         clean = counted & (share <= limit)
-        return np.append(clean, False), bool(np.any(hidden))
+        return np.append(clean, False), np.append(hidden, False)
 
-    def _selected(
-        self, camera_T_tag: np.ndarray, ids: np.ndarray, markers: np.ndarray = ()
-    ) -> _Selection:
-        """`_select` in the cells the detection vouches for when corners are missing; kept
-        while the tag moves less than RESELECT_PX and the same corners (and markers) are
-        seen (tracking at rest reuses it). One per set of corners: a partly hidden tag's
-        fits and noise use the vouched cells' and the whole tag's."""
-        markers = _no_markers(markers)
-        key = self._key(ids, markers)
-        kept = self._kept(camera_T_tag, key)
-        if kept is not None:
-            return kept
+    def _selected(self, camera_T_tag: np.ndarray, cells: np.ndarray | None) -> _Selection:
+        """`_select` in `cells` (the whole tag if None), kept while the tag moves less than
+        RESELECT_PX (a tag at rest, or slowly moving, reuses it). One per set of cells: a
+        partly hidden tag's fits use the vouched cells', the whole tag's and the grown
+        ones'."""
+        key = b"" if cells is None else cells.tobytes()
+        outline = project(self.camera, camera_T_tag, self.outline)
+        if key in self._selections:
+            made, selection = self._selections[key]
+            if np.abs(outline - made).max() < RESELECT_PX:
+                return selection
         if len(self._selections) >= SELECTIONS_KEPT:
             self._selections.clear()
-        selection = self._select(camera_T_tag, self._vouched(ids, markers))
-        self._selections[key] = (project(self.camera, camera_T_tag, self.outline), selection)
+        selection = self._select(camera_T_tag, cells)
+        self._selections[key] = (outline, selection)
         return selection
-
-    def _kept(self, camera_T_tag: np.ndarray, key: bytes) -> _Selection | None:
-        """The selection kept for `key`, if made within RESELECT_PX of this pose."""
-        if key not in self._selections:
-            return None
-        outline, selection = self._selections[key]
-        moved = np.abs(project(self.camera, camera_T_tag, self.outline) - outline).max()
-        return selection if moved < RESELECT_PX else None
 
     def _vouched(self, ids: np.ndarray, markers: np.ndarray) -> np.ndarray | None:
         """`_seen_cells` when corners are missing, else None (the whole tag)."""
         return self._seen_cells(ids, markers) if len(ids) < len(self.corners) else None
 
     def _key(self, ids: np.ndarray, markers: np.ndarray) -> bytes:
-        """What the pixel selections depend on: the markers only when corners are missing."""
+        """What the detection is: the markers count only when corners are missing."""
         whole = len(ids) == len(self.corners)
+        # one integer type: the detector's ids are int32, the tracked corners' int64
+        ids, markers = ids.astype(np.int64), markers.astype(np.int64)
         return ids.tobytes() + (b"" if whole else b"|" + markers.tobytes())
 
-    def _select(
-        self, camera_T_tag: np.ndarray, seen: np.ndarray | None, stride: int | None = None
-    ) -> _Selection:
-        """Pixels whose centres see the print's slope, on a lattice of 1 in `stride` pixels
-        (by default the refiner's `stride` on the whole tag, every pixel in the cells
-        `seen`, if given); and 1 in FLAT_EVERY of the box's pixels on flat print (in those
-        cells), to fit the light and measure the noise.
+    def _select(self, camera_T_tag: np.ndarray, seen: np.ndarray | None) -> _Selection:
+        """Pixels whose centres see the print's slope, on a lattice of 1 in the refiner's
+        `stride` pixels on the whole tag, every pixel in the cells `seen`, if given; and 1
+        in FLAT_EVERY of the box's pixels on flat print (in those cells), to fit the light
+        and measure the noise.
 
         Flat print says nothing about the pose. Choosing by where each pixel centre falls
         keeps the band around every edge symmetric: pixels on one side only would turn any
         blur mismatch into a shift of the edge.
         """
         # A lattice (blind to where the edges fall); a partly hidden tag needs all its pixels.
-        if stride is None:
-            stride = self.stride if seen is None else 1
+        stride = self.stride if seen is None else 1
         pixels = self._box_pixels(camera_T_tag, stride, seen)
         plane = self._plane_of(camera_T_tag, pixels)
         if seen is not None:

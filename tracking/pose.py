@@ -371,7 +371,7 @@ class PoseEstimator:
         if pose is None:
             return rejected
         if self._dense is None:
-            return self._judged(gray, corners, pose, None, np.zeros(0, int))
+            return self._judged(corners, pose, None)
         # With corners missing, the decoded markers this pose explains vouch for cells too.
         markers = np.zeros(0, int)
         if len(corners.ids) < len(self.object_corners):
@@ -381,7 +381,7 @@ class PoseEstimator:
         fit = self._refine(gray, pose, corners, markers)
         if fit is None:
             return rejected  # corners alone are far from the precision asked of a valid pose
-        return self._judged(gray, corners, fit.camera_T_tag, fit, markers)
+        return self._judged(corners, fit.camera_T_tag, fit)
 
     def _pose_from_markers(self, gray: np.ndarray, corners: _Corners) -> PoseResult:
         """Too few corners for a pose of their own (an occluder hides the rest): a first pose
@@ -417,7 +417,7 @@ class PoseEstimator:
         fit = self._follow_blur(gray, fit, corners.ids, markers)
         if fit is None or not self._detection_agrees(fit.camera_T_tag, corners):
             return rejected
-        return self._judged(gray, corners, fit.camera_T_tag, fit, markers)
+        return self._judged(corners, fit.camera_T_tag, fit)
 
     def _marker_errors(self, camera_T_tag: np.ndarray, corners: _Corners) -> np.ndarray:
         """(markers, 4) distances (px) of the decoded markers' corners from the pose's."""
@@ -440,23 +440,15 @@ class PoseEstimator:
         near = self._marker_errors(camera_T_tag, corners) <= MARKER_CORNER_PX
         return self._enough(near, len(corners.ids))
 
-    def _judged(
-        self,
-        gray: np.ndarray,
-        corners: _Corners,
-        pose: np.ndarray,
-        fit: DenseFit | None,
-        markers: np.ndarray,
-    ) -> PoseResult:
+    def _judged(self, corners: _Corners, pose: np.ndarray, fit: DenseFit | None) -> PoseResult:
         """The result for a pose: valid when the dense fit (if any) converged with residuals
         the frame's noise explains, the corners agree, and the pose is near the nominal."""
         settings = self.settings
-        sigma, noise, explained = np.zeros(6), 0.0, True
+        sigma, explained = np.zeros(6), True
         if fit is not None:
             sigma = self._signal_sigma(fit.covariance)
-            noise = self._dense.noise(gray, pose, corners.ids, markers)
             explained = fit.converged and fit.residual_scale <= (
-                settings.max_residual_ratio * noise
+                settings.max_residual_ratio * fit.noise
                 + settings.max_model_error * 255.0 * abs(fit.photometric[1])
             )
         if len(corners.ids):
@@ -475,7 +467,7 @@ class PoseEstimator:
         if not valid:
             return PoseResult(False, IDENTITY, len(corners.ids), error, corners.method)
         self._last_fit = fit
-        details = (noise, fit.residual_scale, fit.blur_px) if fit is not None else ()
+        details = (fit.noise, fit.residual_scale, fit.blur_px) if fit is not None else ()
         return PoseResult(True, pose, len(corners.ids), error, corners.method, sigma, *details)
 
     def _refine(
@@ -547,8 +539,7 @@ class PoseEstimator:
         frame's resampling (0.02 deg on the photos turned by known rotations); a template
         blurrier than the edges spreads the fit evenly over the pixels around them.
         """
-        noise = self._dense.noise(gray, fit.camera_T_tag, ids, markers)
-        model_error = np.sqrt(max(fit.residual_scale**2 - noise**2, 0.0))
+        model_error = np.sqrt(max(fit.residual_scale**2 - fit.noise**2, 0.0))
         held = model_error > MODEL_ERROR_SHARE * 255.0 * abs(fit.photometric[1])
         if held == self._dense.blur_held:
             return fit
