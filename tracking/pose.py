@@ -181,10 +181,13 @@ class PoseEstimator:
     def _corner_candidates(self, gray: np.ndarray):
         """Corner sets from the cheapest search to the most thorough, lazily."""
         age = self.frames_since_valid
+        # After a pose from the markers (too few corners: an occluder), the corners tracked
+        # are too few again: the detection, which decodes the markers, comes first.
         if (
             self.last is not None
             and self.settings.track_corners
             and age <= self.settings.track_max_age
+            and self.last_corners >= self.min_corners
         ):
             yield self._track_corners(gray, self.last)
         if self.last is not None and age <= self.settings.roi_max_age:
