@@ -76,6 +76,31 @@ def test_frames_of_another_renderer_with_40_percent_occluded_are_valid_and_right
     assert errors[:, :3].max() < 0.5 and errors[:, 3:].max() < 0.5, errors.max(axis=0).round(3)
 
 
+def test_a_tracked_press_with_40_percent_occluded_stays_right_and_within_its_sigma():
+    """A slow press (0.07 mm / 0.05 deg a frame) under an occluder over 40 % of the tag:
+    after the first frame each fit starts from the cells the last one ended on. Every
+    frame valid, within 0.05 mm / 0.05 deg, and within 4 of its own reported sigmas."""
+    variant = _variant()
+    rng = np.random.default_rng(11)
+    estimator = PoseEstimator(variant)
+    press = np.array([0.2, -0.1, -0.6, 0.4, -0.3, 0.5])  # mm, deg at the end of the press
+    errors, sigmas = [], []
+    for step in np.linspace(0.0, 1.0, 10):
+        truth = step * press
+        condition = Condition(occlusion=0.4, occluded_side="right")
+        image = warp_frame(variant, camera_T_tag_deformed(variant, truth), condition, rng)
+        result = estimator.estimate(image)
+        assert result.valid
+        errors.append(
+            _signal(variant, result.camera_T_tag, variant.flange_T_connector_rest) - truth
+        )
+        sigmas.append(result.signal_sigma)
+    errors = np.abs(np.array(errors))
+    assert errors[:, :3].max() < 0.05 and errors[:, 3:].max() < 0.05, errors.max(axis=0).round(3)
+    z = errors / np.array(sigmas)
+    assert z.max() < 4.0, z.max(axis=0).round(1)
+
+
 @pytest.mark.skipif(
     not photo_paths(), reason="../shared/photos is absent (not part of the project)"
 )
