@@ -42,6 +42,7 @@ MIN_PIXELS = 200
 INITIAL_LIGHT = np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
 LIGHT = len(INITIAL_LIGHT)
 GRADIENT = slice(3, 5)  # the gain gradient: from the flat print, held in the fit
+BLUR_CHANGE = slice(5, LIGHT)  # dC: what a template rebuilt at the blur seen holds
 FREE = np.r_[0:3, 5 : LIGHT + 6]  # the unknowns the Gauss-Newton steps
 BLUR_HELD = np.r_[0:3, LIGHT : LIGHT + 6]  # ... while the blur change is held at zero
 FLAT_BAND = 0.01  # of the steepest slope: print this flat says nothing of the pose
@@ -132,8 +133,8 @@ class DenseRefiner:
                                  [-m, spec.height_mm + m, 0]], dtype=float)  # fmt: skip
         # `_selected`'s last few, by their cells: their outline (image px) and selection
         self._selections: dict[bytes, tuple[np.ndarray, _Selection]] = {}
-        # the cells the last `refine` on a partly hidden tag ended on, by `_key`
-        self._explained: dict[bytes, np.ndarray] = {}
+        # the last `refine` on a partly hidden tag: its detection's `_key`, the cells it ended on
+        self._explained: tuple[bytes, np.ndarray] | None = None
         self._rays: tuple[np.ndarray, np.ndarray] | None = None
         self._tiles: tuple[np.ndarray, np.ndarray, int, int] | None = None
 
@@ -184,8 +185,10 @@ class DenseRefiner:
         whole = len(ids) == len(self.corners)
         markers = _no_markers(markers)
         key = self._key(ids, markers)
-        explained, self._explained = self._explained, {}  # the last refine's alone
-        tracked = explained.get(key) if light is not None else None
+        explained, self._explained = self._explained, None  # the last refine's alone
+        tracked = None
+        if light is not None and explained is not None and explained[0] == key:
+            tracked = explained[1]
         fitted = self._vouched(ids, markers) if tracked is None else tracked
         selection = self._selected(camera_T_tag, fitted)
         fit = self._fit(gray, camera_T_tag, selection, light)
@@ -204,7 +207,7 @@ class DenseRefiner:
             # with the light across the cells now fitted: a gain off on far edges shifts them
             grown = self._selected(fit.camera_T_tag, clean)
             fit = self._fit(gray, fit.camera_T_tag, grown, fit.photometric) or fit
-        self._explained = {key: clean}
+        self._explained = (key, clean)
         return fit
 
     def _noise(self, gray: np.ndarray, flat: np.ndarray) -> float:
@@ -239,7 +242,9 @@ class DenseRefiner:
         if unclipped.sum() < MIN_PIXELS:
             return None
         values = values[unclipped]
-        rays = self._rays_of(pixels[unclipped] if len(values) < len(pixels) else pixels)
+        # the selection's own array when nothing is clipped: the rays and tiles kept for it
+        used = pixels[unclipped] if len(values) < len(pixels) else pixels
+        rays = self._rays_of(used)
         pose = seed.copy()
         photometric = (light if warm else INITIAL_LIGHT).copy()
         photometric[GRADIENT] = self._light_gradient(gray, selection)
@@ -267,7 +272,7 @@ class DenseRefiner:
                 break
         # the residuals after the last step, to first order
         residual = residual - free @ step[unknowns]
-        tiles = self._tiles_of(pixels[unclipped] if len(values) < len(pixels) else pixels)
+        tiles = self._tiles_of(used)
         return DenseFit(
             pose, _pose_covariance(free.T, residual, root, inverse, *tiles), photometric,
             scale, bool(converged), self._blur_seen(photometric),

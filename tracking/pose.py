@@ -24,7 +24,7 @@ import cv2
 import numpy as np
 
 from tracking.board import board_pattern, chessboard_corners, make_board
-from tracking.dense import DenseFit, DenseRefiner
+from tracking.dense import BLUR_CHANGE, DenseFit, DenseRefiner
 from tracking.geometry import adjoint, invert, make_transform, rotation_angle_deg
 from tracking.render import project
 from tracking.variant import Variant
@@ -523,9 +523,7 @@ class PoseEstimator:
             if abs(seen - current) <= max(self.settings.blur_tolerance_px, 0.15 * current):
                 break
             self._dense.set_blur(float(np.clip(seen, MIN_BLUR_PX, MAX_BLUR_PX)))
-            light = fit.photometric.copy()
-            light[5:] = 0.0  # the new template holds the blur change
-            fit = self._dense.refine(gray, fit.camera_T_tag, ids, light, markers) or fit
+            fit = self._refit_on_new_template(gray, fit, ids, markers)
         return self._held_blur(gray, fit, ids, markers)
 
     def _held_blur(
@@ -552,8 +550,15 @@ class PoseEstimator:
         # a camera truly this blurred keeps its blur; an aliased staircase drives the
         # fitted blur to the floor, and the start is the camera's nominal
         self._dense.set_blur(max(self._dense.image_blur_px, self.settings.image_blur_px))
+        return self._refit_on_new_template(gray, fit, ids, markers)
+
+    def _refit_on_new_template(
+        self, gray: np.ndarray, fit: DenseFit, ids: np.ndarray, markers: np.ndarray
+    ) -> DenseFit:
+        """The fit made again from its pose and light on the template just rebuilt, which
+        holds the blur (so the light starts with no blur change); the old fit if it fails."""
         light = fit.photometric.copy()
-        light[5:] = 0.0
+        light[BLUR_CHANGE] = 0.0
         return self._dense.refine(gray, fit.camera_T_tag, ids, light, markers) or fit
 
     def _signal_sigma(self, covariance: np.ndarray) -> np.ndarray:
