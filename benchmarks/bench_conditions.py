@@ -41,7 +41,7 @@ from tracking_fixtures.generators import (  # noqa: E402
 )
 
 from tracking.demo import camera_T_tag_deformed  # noqa: E402
-from tracking.dense import DenseRefiner, _linearise  # noqa: E402
+from tracking.dense import POSE_ROWS, DenseRefiner, _linearise  # noqa: E402
 from tracking.geometry import invert, vector_from_transform  # noqa: E402
 from tracking.pose import PoseEstimator, _probe_offsets  # noqa: E402
 from tracking.variant import Variant, load_variant  # noqa: E402
@@ -82,9 +82,8 @@ def cramer_rao(variant: Variant, condition: Condition) -> np.ndarray:
     pixels = dense._box_pixels(pose, 1)
     rays = np.c_[dense.normalised[pixels], np.ones(len(pixels))]
     light = np.array([condition.black, (condition.white - condition.black) / 255.0] + [0.0] * 6)
-    jacobian, _ = _linearise(pose, rays, dense._sample, np.zeros(len(pixels)), light,
-                             dense._light_xy)  # fmt: skip
-    pose_block = np.linalg.inv(jacobian.T @ jacobian)[-6:, -6:] * condition.noise**2
+    rows, _ = _linearise(pose, rays, dense._sample, np.zeros(len(pixels)), light, dense._light_xy)
+    pose_block = np.linalg.inv(rows @ rows.T)[POSE_ROWS, POSE_ROWS] * condition.noise**2
     return estimator._signal_sigma(pose_block)
 
 

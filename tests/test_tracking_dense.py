@@ -1,14 +1,17 @@
-"""Dense refinement: bias on known deformations, occlusion, and its own error estimate."""
+"""Dense refinement: bias on known deformations, occlusion, its own error estimate, and the
+shortcuts of a tracked tag (pixels chosen again, a still frame's first step)."""
 
 from pathlib import Path
 
 import numpy as np
 from tracking_fixtures.variant import example_variant
 
+import tracking.dense as dense_module
 from tracking.demo import camera_T_tag_deformed
-from tracking.geometry import invert, vector_from_transform
+from tracking.dense import FLAT_BAND, RESELECT_PX, SLOPE
+from tracking.geometry import invert, make_transform, rotation_x, rotation_z, vector_from_transform
 from tracking.pose import PoseEstimator, TrackerSettings
-from tracking.render import RenderOptions, render_tag
+from tracking.render import RenderOptions, project, render_tag
 from tracking.variant import load_variant
 
 EXPORTED = Path(__file__).resolve().parents[1] / "exports" / "default"
@@ -94,3 +97,62 @@ def test_occluded_tag_is_refined_on_everything_the_occluder_leaves():
         assert np.abs(error[3:]).max() < 0.05, f"occluder from {angle} deg: {error.round(4)}"
         passed_gate += PoseEstimator(variant).estimate(image).valid
     assert passed_gate >= 3
+
+
+def test_pixels_chosen_again_from_the_candidates_are_those_a_whole_pass_chooses():
+    """A tag that moved by less than a blur sigma since the last whole pass over its box
+    gets its pixels from that pass's candidates: the same edge pixels a whole pass at the
+    new pose chooses, and flat ones still flat. In a set of cells there are none: a cell's
+    border crosses the edges that run across it, whose pixels move between cells."""
+    variant = example_variant()
+    dense = PoseEstimator(variant)._dense
+    start = variant.camera_T_tag_rest
+    made = project(variant.camera, start, dense.outline)
+    _, candidates = dense._select(start, made, None)
+    for shift_mm, turn_deg in (([0.05, 0.0, 0.0], 0.0), ([0.0, -0.08, 0.0], 0.2),
+                               ([0.02, 0.02, -0.1], -0.1), ([0.0, 0.0, 0.0], 0.15)):  # fmt: skip
+        pose = start @ make_transform(rotation_z(turn_deg) @ rotation_x(turn_deg), shift_mm)
+        outline = project(variant.camera, pose, dense.outline)
+        moved = np.abs(outline - made).max()
+        assert RESELECT_PX < moved < dense._reselect_px, moved
+        again = dense._reselect(pose, candidates)
+        whole, _ = dense._select(pose, outline, None)
+        np.testing.assert_array_equal(again.edges, whole.edges)
+        _, slope = dense._sample(dense._plane_of(pose, again.flat), SLOPE)
+        assert np.all(slope < FLAT_BAND * dense.steepest)
+        assert len(again.flat) > 0.9 * len(whole.flat)
+    cells = np.zeros(len(dense.cells) + 1, bool)
+    cells[: len(dense.cells) // 2] = True
+    assert dense._select(start, made, cells)[1] is None
+
+
+def test_a_still_frame_starts_from_the_last_fit_and_ends_where_a_fresh_fit_does(monkeypatch):
+    """A still tag's fit starts with the step of the last fit's own Gauss-Newton system and
+    needs one linearisation where a fit without it needs two; both end within a tenth of
+    the frame's sigma of each other."""
+    variant = example_variant()
+    options = RenderOptions(blur_px=0.8, noise_sigma=2.0)
+    frames = [_image(variant, np.zeros(6), options, seed) for seed in (1, 2, 3)]
+    linearised = []
+    original = dense_module._linearise
+    monkeypatch.setattr(
+        dense_module, "_linearise", lambda *a, **k: linearised.append(1) or original(*a, **k)
+    )
+    results = {}
+    for carried in (True, False):
+        estimator = PoseEstimator(variant)
+        for frame in frames[:2]:
+            assert estimator.estimate(frame).valid
+        if not carried:
+            estimator._dense._linearised = None
+        linearised.clear()
+        results[carried] = estimator.estimate(frames[2])
+        assert results[carried].valid
+        assert len(linearised) == (1 if carried else 2), len(linearised)
+    rest = variant.flange_T_connector_rest
+    apart = _signal(variant, results[True].camera_T_tag, rest) - _signal(
+        variant, results[False].camera_T_tag, rest
+    )
+    assert np.all(np.abs(apart) < 0.1 * results[True].signal_sigma), (
+        apart / results[True].signal_sigma
+    )

@@ -43,8 +43,12 @@ INITIAL_LIGHT = np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
 LIGHT = len(INITIAL_LIGHT)
 GRADIENT = slice(3, 5)  # the gain gradient: from the flat print, held in the fit
 BLUR_CHANGE = slice(5, LIGHT)  # dC: what a template rebuilt at the blur seen holds
-FREE = np.r_[0:3, 5 : LIGHT + 6]  # the unknowns the Gauss-Newton steps
-BLUR_HELD = np.r_[0:3, LIGHT : LIGHT + 6]  # ... while the blur change is held at zero
+# The Jacobian's rows, as indices into (light, pose step): those the Gauss-Newton steps
+# lead, so that they are a leading block of rows (a view).
+ORDER = np.r_[0:3, LIGHT : LIGHT + 6, BLUR_CHANGE.start : LIGHT, GRADIENT.start : GRADIENT.stop]
+POSE_ROWS = slice(3, 9)
+FREE = 12  # rows the Gauss-Newton steps: all but the gradient
+BLUR_HELD = 9  # ... while the blur change is held at zero
 FLAT_BAND = 0.01  # of the steepest slope: print this flat says nothing of the pose
 FLAT_EVERY = 7  # 1 in this many of the box's flat pixels fits the light (at strides up to it)
 OUTLIER_SIGMAS = 3.0
@@ -56,6 +60,10 @@ GROW_ROUNDS = 3  # fits on the cells the last one explains, after the first
 MIN_CELL_PIXELS = 4
 REMAP_ROW = 1024
 RESELECT_PX = 0.25
+# A pixel whose slope is above EDGE_BAND lies within 1.8 blur sigmas of an edge, so above
+# FLAT_BAND (3.0 sigmas) until the tag moves 1.2 sigmas: while it moves less than this, the
+# pixels near the edges and on flat print chosen before hold every pixel a selection can take.
+RESELECT_FROM_SIGMAS = 1.0
 SELECTIONS_KEPT = 4  # pixel selections kept: a partly hidden tag's use up to three a frame
 BOX_PAD_PX = 2
 EDGE_BAND = 0.2  # of the steepest slope: a band of +-1.8 blur sigmas around each edge
@@ -88,6 +96,35 @@ class _Selection:
     edges: np.ndarray
     flat: np.ndarray
     design: np.ndarray | None
+
+
+@dataclass(frozen=True)
+class _Candidates:
+    """The pixels a selection may hold near the pose they were chosen at (`outline`, the
+    tag's outline in image px): those near the print's edges, and those chosen on flat
+    print (`flat` of them)."""
+
+    outline: np.ndarray
+    pixels: np.ndarray
+    flat: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Linearisation:
+    """A fit's last Gauss-Newton system, carried to its final pose: where it was made
+    (selection, unclipped pixels, final pose and light), the pixels' values and residuals
+    there (to first order), the Jacobian's rows, the weights and the normal matrix's
+    inverse."""
+
+    selection: _Selection
+    unclipped: np.ndarray
+    pose: np.ndarray
+    photometric: np.ndarray
+    values: np.ndarray
+    residual: np.ndarray
+    rows: np.ndarray
+    weights: np.ndarray
+    inverse: np.ndarray
 
 
 class DenseRefiner:
@@ -131,12 +168,14 @@ class DenseRefiner:
         self.outline = np.array([[-m, -m, 0], [spec.width_mm + m, -m, 0],
                                  [spec.width_mm + m, spec.height_mm + m, 0],
                                  [-m, spec.height_mm + m, 0]], dtype=float)  # fmt: skip
-        # `_selected`'s last few, by their cells: their outline (image px) and selection
-        self._selections: dict[bytes, tuple[np.ndarray, _Selection]] = {}
+        # `_selected`'s last few, by their cells: their outline (image px), selection and
+        # the candidates it was chosen from
+        self._selections: dict[bytes, tuple[np.ndarray, _Selection, _Candidates | None]] = {}
         # the last `refine` on a partly hidden tag: its detection's `_key`, the cells it ended on
         self._explained: tuple[bytes, np.ndarray] | None = None
         self._rays: tuple[np.ndarray, np.ndarray] | None = None
-        self._tiles: tuple[np.ndarray, np.ndarray, int, int] | None = None
+        self._tiles: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._linearised: _Linearisation | None = None  # the last fit's
 
     def set_blur(self, image_blur_px: float) -> None:
         """Rebuild the template for an optical blur (Gaussian sigma, image px)."""
@@ -144,13 +183,14 @@ class DenseRefiner:
         if self._texture is None:  # sampling the print is the slow part: once per refiner
             self._texture = _texture(self.variant, self.px_per_mm, self.margin_mm)
         maps = _template_maps(self.variant, self._texture, self.px_per_mm, image_blur_px)
-        # remap interpolates up to four channels at once: S and its derivatives in two
-        # tables of three, S with the slope (to choose pixels) in one of two
-        self.tables = {
-            ALL: [np.ascontiguousarray(maps[:, :, :3]), np.ascontiguousarray(maps[:, :, 3:6])],
-            SLOPE: [np.ascontiguousarray(maps[:, :, [0, 6]])],
-        }
+        # remap interpolates up to four channels at once, and four (or one) several times
+        # faster than two or three: S, its gradient and the slope (to choose pixels) in one
+        # table, the second derivatives in another
+        second = np.zeros(maps.shape[:2] + (4,), np.float32)
+        second[:, :, :3] = maps[:, :, 3:6]
+        self.tables = [np.ascontiguousarray(maps[:, :, [0, 1, 2, 6]]), second]
         self.steepest = float(maps[:, :, 6].max())
+        self._reselect_px = RESELECT_FROM_SIGMAS * _total_blur_px(image_blur_px)
         self._selections = {}
 
     def refine(
@@ -247,21 +287,21 @@ class DenseRefiner:
         rays = self._rays_of(used)
         pose = seed.copy()
         photometric = (light if warm else INITIAL_LIGHT).copy()
-        photometric[GRADIENT] = self._light_gradient(gray, selection)
         unknowns = BLUR_HELD if self.blur_held else FREE
+        known = self._still_step(selection, unclipped, values, seed, light, unknowns)
+        photometric[GRADIENT] = self._light_gradient(gray, selection)
+        if known is not None:
+            pose, _ = _stepped(pose, photometric, known, unknowns)
         converged = False
         for iteration in range(self.iterations):
-            jacobian, residual = _linearise(
-                pose, rays, self._sample, values, photometric, self._light_xy
+            rows, residual = _linearise(
+                pose, rays, self._sample, values, photometric, self._light_xy, unknowns
             )
-            free = jacobian.T[unknowns].T  # a view of contiguous rows, one per unknown
-            solved = _robust_step(free, residual, robust=warm or iteration > 0)
+            solved = _robust_step(rows, residual, robust=warm or iteration > 0)
             if solved is None:
                 return None
-            step = np.zeros(LIGHT + 6)
-            step[unknowns], inverse, scale, root = solved
-            photometric += step[:LIGHT]
-            pose = pose @ _exp(step[LIGHT:])
+            stepped, inverse, scale, root = solved
+            pose, step = _stepped(pose, photometric, stepped, unknowns)
             # Near the fit steps shrink over tenfold per iteration: what is left is under
             # 1e-4 mm (at 90 mm; it scales with the distance) and 5e-6 rad.
             converged = (
@@ -271,24 +311,54 @@ class DenseRefiner:
             if converged and (warm or iteration > 0):
                 break
         # the residuals after the last step, to first order
-        residual = residual - free @ step[unknowns]
+        residual = residual - stepped @ rows
+        self._linearised = _Linearisation(
+            selection, unclipped, pose, photometric, values, residual, rows, root * root, inverse
+        )
         tiles = self._tiles_of(used)
         return DenseFit(
-            pose, _pose_covariance(free.T, residual, root, inverse, *tiles), photometric,
+            pose, _pose_covariance(rows, residual, root, inverse, *tiles), photometric,
             scale, bool(converged), self._blur_seen(photometric),
             self._noise(gray, selection.flat),
         )  # fmt: skip
 
-    def _tiles_of(self, pixels: np.ndarray) -> tuple[np.ndarray, int, int]:
-        """The TILE_PX x TILE_PX image tile of each pixel (flat indices), how many tiles the
-        frame has and how many hold a pixel; kept for the last pixel set."""
+    def _still_step(
+        self,
+        selection: _Selection,
+        unclipped: np.ndarray,
+        values: np.ndarray,
+        seed: np.ndarray,
+        light: np.ndarray | None,
+        unknowns: int,
+    ) -> np.ndarray | None:
+        """A still tag's first step (unknowns' rows), when the fit starts where the last one
+        ended, on its pixels: the last Gauss-Newton system, which holds there, with this
+        frame's values. It is the step a linearisation would give, at a tenth the cost,
+        with last frame's weights (the steps after it weigh this frame's residuals)."""
+        last = self._linearised
+        if (
+            light is None
+            or last is None
+            or last.selection is not selection
+            or len(last.rows) != unknowns
+            or not np.array_equal(last.pose, seed)
+            or not np.array_equal(last.photometric, light)
+            or not np.array_equal(last.unclipped, unclipped)
+        ):
+            return None
+        residual = last.residual + (values - last.values)
+        return last.inverse @ (last.rows @ (last.weights * residual))
+
+    def _tiles_of(self, pixels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The pixels (flat indices) in the order of their TILE_PX x TILE_PX image tiles,
+        and where each tile starts in that order; kept for the last pixel set."""
         if self._tiles is None or self._tiles[0] is not pixels:
-            width, height = self.camera.width, self.camera.height
+            width = self.camera.width
             across = -(-width // TILE_PX)
             tiles = (pixels // width // TILE_PX) * across + (pixels % width) // TILE_PX
-            total = across * -(-height // TILE_PX)
-            held = np.count_nonzero(np.bincount(tiles, minlength=total))
-            self._tiles = (pixels, tiles, total, held)
+            order = np.argsort(tiles, kind="stable")
+            starts = np.flatnonzero(np.diff(tiles[order], prepend=-1))
+            self._tiles = (pixels, order, starts)
         return self._tiles[1:]
 
     def _rays_of(self, pixels: np.ndarray) -> np.ndarray:
@@ -327,13 +397,13 @@ class DenseRefiner:
             return None
         design = np.empty((4, len(s)))  # C order: the least squares run along its rows
         design[0], design[1] = 1.0, s
-        np.multiply(s, self._light_xy(plane).T, out=design[2:])
+        np.multiply(s, self._light_xy(plane), out=design[2:])
         return design
 
     def _light_xy(self, plane: np.ndarray) -> np.ndarray:
-        """Tag-plane points (N, 2) as the light gradient's coordinates: per tag width, 0 at
-        the tag's centre (so the gradient does not trade with the gain)."""
-        return (plane - self.centre) / (2.0 * self.centre[0])
+        """Tag-plane points (N, 2) as the light gradient's coordinates (2, N): per tag width,
+        0 at the tag's centre (so the gradient does not trade with the gain)."""
+        return (plane.T - self.centre[:, None]) * (0.5 / self.centre[0])
 
     def _blur_seen(self, photometric: np.ndarray) -> float:
         """The optical blur (image px) the fitted blur change dC points to."""
@@ -356,7 +426,8 @@ class DenseRefiner:
         from any hidden one reaches 10-40 %, and the fit on the whole tag uses it as well.
         """
         plane = self._plane_of(fit.camera_T_tag, whole_tag.edges)
-        seen_print, _ = _seen_print(self._sample(plane), fit.photometric, self._light_xy(plane))
+        shading = _shading(fit.photometric, self._light_xy(plane))
+        seen_print, _ = _seen_print(self._sample(plane), fit.photometric, shading)
         residual = gray.ravel()[whole_tag.edges] - seen_print
         cells = self._cell_of(plane)
         counted = cells >= 0
@@ -377,19 +448,27 @@ class DenseRefiner:
 
     def _selected(self, camera_T_tag: np.ndarray, cells: np.ndarray | None) -> _Selection:
         """`_select` in `cells` (the whole tag if None), kept while the tag moves less than
-        RESELECT_PX (a tag at rest, or slowly moving, reuses it). One per set of cells: a
-        partly hidden tag's fits use the vouched cells', the whole tag's and the grown
-        ones'."""
+        RESELECT_PX (a tag at rest, or slowly moving, reuses it); on the whole tag, chosen
+        again from its candidates while it moves less than RESELECT_FROM_SIGMAS blurs. One
+        per set of cells: a partly hidden tag's fits use the vouched cells', the whole tag's
+        and the grown ones'."""
         key = b"" if cells is None else cells.tobytes()
         outline = project(self.camera, camera_T_tag, self.outline)
         if key in self._selections:
-            made, selection = self._selections[key]
+            made, selection, candidates = self._selections[key]
             if np.abs(outline - made).max() < RESELECT_PX:
+                return selection
+            if (
+                candidates is not None
+                and np.abs(outline - candidates.outline).max() < self._reselect_px
+            ):
+                selection = self._reselect(camera_T_tag, candidates)
+                self._selections[key] = (outline, selection, candidates)
                 return selection
         if len(self._selections) >= SELECTIONS_KEPT:
             self._selections.clear()
-        selection = self._select(camera_T_tag, cells)
-        self._selections[key] = (outline, selection)
+        selection, candidates = self._select(camera_T_tag, outline, cells)
+        self._selections[key] = (outline, selection, candidates)
         return selection
 
     def _vouched(self, ids: np.ndarray, markers: np.ndarray) -> np.ndarray | None:
@@ -403,11 +482,15 @@ class DenseRefiner:
         ids, markers = ids.astype(np.int64), markers.astype(np.int64)
         return ids.tobytes() + (b"" if whole else b"|" + markers.tobytes())
 
-    def _select(self, camera_T_tag: np.ndarray, seen: np.ndarray | None) -> _Selection:
+    def _select(
+        self, camera_T_tag: np.ndarray, outline: np.ndarray, seen: np.ndarray | None
+    ) -> tuple[_Selection, _Candidates | None]:
         """Pixels whose centres see the print's slope, on a lattice of 1 in the refiner's
         `stride` pixels on the whole tag, every pixel in the cells `seen`, if given; and 1
         in FLAT_EVERY of the box's pixels on flat print (in those cells), to fit the light
-        and measure the noise.
+        and measure the noise. On the whole tag, with the candidates for a selection near
+        this pose (the tag's `outline` in image px); none in cells, whose borders cross the
+        edges that run across them.
 
         Flat print says nothing about the pose. Choosing by where each pixel centre falls
         keeps the band around every edge symmetric: pixels on one side only would turn any
@@ -421,10 +504,37 @@ class DenseRefiner:
             inside = seen[self._cell_of(plane)]
             pixels, plane = pixels[inside], plane[inside]
         print_s, slope = self._sample(plane, SLOPE)
-        edges = slope > EDGE_BAND * self.steepest
-        flat = (slope < FLAT_BAND * self.steepest) & self._in_cells(plane)
+        near = slope >= FLAT_BAND * self.steepest
+        flat = ~near & self._in_cells(plane)
         # `stride` in every FLAT_EVERY of the lattice's: the same share of the box at any stride
         flat[flat] = np.arange(np.count_nonzero(flat)) * stride % FLAT_EVERY < stride
+        candidates = None
+        if seen is None:
+            kept = near | flat
+            candidates = _Candidates(outline, pixels[kept], flat[kept])
+        return self._selection(pixels, plane, print_s, slope, flat), candidates
+
+    def _reselect(self, camera_T_tag: np.ndarray, candidates: _Candidates) -> _Selection:
+        """`_select`'s pixels on the whole tag chosen from its candidates, the tag moved by
+        less than RESELECT_FROM_SIGMAS blurs: the same edge pixels, and those of its flat
+        print that still are."""
+        pixels = candidates.pixels
+        plane = self._plane_of(camera_T_tag, pixels)
+        print_s, slope = self._sample(plane, SLOPE)
+        flat = candidates.flat & (slope < FLAT_BAND * self.steepest) & self._in_cells(plane)
+        return self._selection(pixels, plane, print_s, slope, flat)
+
+    def _selection(
+        self,
+        pixels: np.ndarray,
+        plane: np.ndarray,
+        print_s: np.ndarray,
+        slope: np.ndarray,
+        flat: np.ndarray,
+    ) -> _Selection:
+        """The selection of `pixels` whose `slope` makes them edge pixels, with the `flat`
+        ones and the light gradient's design on those."""
+        edges = slope > EDGE_BAND * self.steepest
         design = self._light_design(print_s[flat].astype(float), plane[flat])
         return _Selection(pixels[edges], pixels[flat], design)
 
@@ -472,10 +582,10 @@ class DenseRefiner:
         (xs, ys), x, y = self.cuts, points[:, 0], points[:, 1]
         return (x > xs[0]) & (x <= xs[-1]) & (y > ys[0]) & (y <= ys[-1])
 
-    def _sample(self, plane: np.ndarray, channels: str = ALL) -> list[np.ndarray]:
-        """S and its derivatives (per mm) at plane points (N, 2): [S, Sx, Sy, Sxx, Sxy, Syy]
-        for channels ALL (contiguous float64 arrays of N), [S, |grad S|] for SLOPE (float32,
-        S not corrected for the interpolation's overshoot)."""
+    def _sample(self, plane: np.ndarray, channels: str = ALL) -> np.ndarray:
+        """S and its derivatives (per mm) at plane points (N, 2): rows [S, Sx, Sy, Sxx, Sxy,
+        Syy] (6, N) float64 for channels ALL, [S, |grad S|] (2, N) float32 for SLOPE (S not
+        corrected for the interpolation's overshoot)."""
         count = len(plane)
         # remap wants maps shorter than 32767 on each side, and not empty: lay the points
         # out in rows, one at least.
@@ -484,20 +594,24 @@ class DenseRefiner:
         np.multiply(plane.T, self.px_per_mm, out=coords[:, :count], casting="unsafe")
         coords[:, :count] += self.margin_mm * self.px_per_mm - 0.5
         u, v = (c.reshape(-1, REMAP_ROW) for c in coords)
-        values = []
-        for table in self.tables[channels]:
+
+        def remapped(table: np.ndarray) -> np.ndarray:
             sampled = cv2.remap(table, u, v, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-            sampled = sampled.reshape(-1, table.shape[2])[:count].T
-            if channels == SLOPE:
-                return list(sampled)
-            # one contiguous row per channel: the fit's arithmetic runs along them
-            values.extend(sampled.astype(float, order="C"))
+            return sampled.reshape(-1, 4)[:count].T
+
+        first = remapped(self.tables[0])
+        if channels == SLOPE:
+            return first[[0, 3]]
+        # one contiguous row per channel: the fit's arithmetic runs along them
+        values = np.empty((6, count))
+        values[:3] = first[:3]
+        values[3:] = remapped(self.tables[1])[:3]
         # Bilinear interpolation overshoots a curved S by f(1 - f) h^2 S'' / 2 per axis; the
         # curvature is at hand, so take it off (the pose's fixed point hangs on S itself).
-        fu, fv = coords[:, :count] - np.floor(coords[:, :count])
-        values[0] = values[0] - (0.5 / self.px_per_mm**2) * (
-            fu * (1 - fu) * values[3] + fv * (1 - fv) * values[5]
-        )
+        overshoot = coords[:, :count] - np.floor(coords[:, :count])
+        overshoot *= 1.0 - overshoot
+        curvature = overshoot[0] * values[3] + overshoot[1] * values[5]
+        values[0] -= (0.5 / self.px_per_mm**2) * curvature
         return values
 
     def _seen_cells(self, ids: np.ndarray, markers: np.ndarray) -> np.ndarray:
@@ -581,63 +695,84 @@ def _rays_in_tag(camera_T_tag: np.ndarray, rays: np.ndarray) -> tuple[np.ndarray
 def _linearise(
     camera_T_tag: np.ndarray,
     rays: np.ndarray,
-    sample: Callable[[np.ndarray], list[np.ndarray]],
+    sample: Callable[[np.ndarray], np.ndarray],
     values: np.ndarray,
     photometric: np.ndarray,
     light_xy: Callable[[np.ndarray], np.ndarray],
+    unknowns: int = len(ORDER),
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Jacobian (N, LIGHT + 6) of the predicted grey levels and the residuals (N,).
+    """The Jacobian's first `unknowns` rows (unknowns, N: ORDER's, of the predicted grey
+    levels) and the residuals (N,).
 
-    Unknowns: INITIAL_LIGHT's, then the pose step (v mm, w rad) on the right,
+    Unknowns: INITIAL_LIGHT's and the pose step (v mm, w rad) on the right,
     camera_T_tag @ exp(step). The step moves the tag point p a pixel's ray meets by
     q = v + w x p; sliding back along the ray (direction d) to the plane, the ray meets the
     plane at p - q + (q_z / d_z) d.
     """
     origin, d = _rays_in_tag(camera_T_tag, rays)
-    a, b = d[0] / d[2], d[1] / d[2]  # the ray's slope against the plane's normal
+    inverse_z = 1.0 / d[2]
+    a, b = d[0] * inverse_z, d[1] * inverse_z  # the ray's slope against the plane's normal
     # (N, 2) with each column contiguous, as everything per pixel here
     plane = np.empty((2, len(a)))
     np.subtract(origin[0], origin[2] * a, out=plane[0])
     np.subtract(origin[1], origin[2] * b, out=plane[1])
     x, y = plane
-    plane = plane.T
-    samples = sample(plane)
-    xy = light_xy(plane)
-    predicted, blurred = _seen_print(samples, photometric, xy)
+    samples = sample(plane.T)
+    xy = light_xy(plane.T)
+    shading = _shading(photometric, xy)
+    predicted, blurred = _seen_print(samples, photometric, shading)
     residual = values - predicted
     _, sx, sy, sxx, sxy, syy = samples
     # Grey change per unit change of the blurred print, where the light and bend put it.
-    slope = _print_slope(photometric, blurred, xy)
+    slope = photometric[1] * shading + photometric[2] * (1.0 - (2.0 / 255.0) * blurred)
     slope_x, slope_y = slope * sx, slope * sy
     along_ray = a * slope_x + b * slope_y  # grey change per unit q_z
-    # Built unknown by unknown (rows), each row contiguous; returned as (N, unknowns).
-    jacobian = np.empty((LIGHT + 6, len(x)))
-    jacobian[0] = 1.0
-    jacobian[1] = blurred * (1.0 + xy @ photometric[3:5])
-    jacobian[2] = _bend(blurred)
-    np.multiply(photometric[1] * blurred, xy.T, out=jacobian[3:5])
-    jacobian[5] = 0.5 * slope * sxx
-    jacobian[6] = slope * sxy
-    jacobian[7] = 0.5 * slope * syy
-    np.negative(slope_x, out=jacobian[8])
-    np.negative(slope_y, out=jacobian[9])
-    jacobian[10] = along_ray
-    jacobian[11] = along_ray * y
-    jacobian[12] = -along_ray * x
-    jacobian[13] = slope_x * y - slope_y * x
-    return jacobian.T, residual
+    # Built row by row, each row contiguous.
+    rows = np.empty((unknowns, len(x)))
+    rows[0] = 1.0
+    np.multiply(blurred, shading, out=rows[1])
+    rows[2] = _bend(blurred)
+    np.negative(slope_x, out=rows[3])
+    np.negative(slope_y, out=rows[4])
+    rows[5] = along_ray
+    np.multiply(along_ray, y, out=rows[6])
+    np.multiply(along_ray, -x, out=rows[7])
+    rows[8] = slope_x * y - slope_y * x
+    if unknowns > BLUR_HELD:
+        np.multiply(0.5 * slope, sxx, out=rows[9])
+        np.multiply(slope, sxy, out=rows[10])
+        np.multiply(0.5 * slope, syy, out=rows[11])
+    if unknowns > FREE:
+        np.multiply(photometric[1] * blurred, xy, out=rows[12:14])
+    return rows, residual
+
+
+def _stepped(
+    pose: np.ndarray, photometric: np.ndarray, stepped: np.ndarray, unknowns: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The pose after a Gauss-Newton step of the first `unknowns` of ORDER, and the step
+    (light, pose); the light is stepped in place."""
+    step = np.zeros(LIGHT + 6)
+    step[ORDER[:unknowns]] = stepped
+    photometric += step[:LIGHT]
+    return pose @ _exp(step[LIGHT:]), step
+
+
+def _shading(photometric: np.ndarray, xy: np.ndarray) -> np.ndarray:
+    """The gain gradient's factor on the gain at light coordinates xy (2, N)."""
+    return 1.0 + photometric[GRADIENT] @ xy
 
 
 def _seen_print(
-    samples: list[np.ndarray], photometric: np.ndarray, xy: np.ndarray
+    samples: np.ndarray, photometric: np.ndarray, shading: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """The grey levels the camera should see, and the print with the blur change applied,
-    from S and its derivatives at the pixels' plane points (`xy` as `_light_xy`)."""
+    from S and its derivatives at the pixels' plane points (`_sample`'s rows) and the
+    gradient's `_shading` there."""
     s, _, _, sxx, sxy, syy = samples
-    offset, gain, bend, gx, gy, cxx, cxy, cyy = photometric
+    offset, gain, bend, _, _, cxx, cxy, cyy = photometric
     blurred = s + 0.5 * (cxx * sxx + cyy * syy) + cxy * sxy
-    light = gain * (1.0 + gx * xy[:, 0] + gy * xy[:, 1])
-    return offset + light * blurred + bend * _bend(blurred), blurred
+    return offset + (gain * shading) * blurred + bend * _bend(blurred), blurred
 
 
 def _bend(blurred: np.ndarray) -> np.ndarray:
@@ -646,20 +781,15 @@ def _bend(blurred: np.ndarray) -> np.ndarray:
     return blurred * (255.0 - blurred) / 255.0
 
 
-def _print_slope(photometric: np.ndarray, blurred: np.ndarray, xy: np.ndarray) -> np.ndarray:
-    offset, gain, bend, gx, gy = photometric[:5]
-    return gain * (1.0 + gx * xy[:, 0] + gy * xy[:, 1]) + bend * (1.0 - 2.0 * blurred / 255.0)
-
-
 def _robust_step(
-    jacobian: np.ndarray, residual: np.ndarray, robust: bool
+    rows: np.ndarray, residual: np.ndarray, robust: bool
 ) -> tuple[np.ndarray, np.ndarray, float, np.ndarray] | None:
-    """Gauss-Newton step, with Huber weights from the residuals if `robust`: the step, the
-    inverse of the weighted normal matrix, the residuals' robust sigma and the square roots
-    of the weights; None if the system is singular."""
+    """Gauss-Newton step from the Jacobian's rows (unknowns, N), with Huber weights from the
+    residuals if `robust`: the step, the inverse of the weighted normal matrix, the
+    residuals' robust sigma and the square roots of the weights; None if the system is
+    singular."""
     size = np.abs(residual)
     scale = max(1.4826 * _median(size), MIN_NOISE)
-    rows = jacobian.T  # (unknowns, N): contiguous when `jacobian` is a transposed view
     root = np.ones(len(residual))
     if robust:  # Huber: 1 within HUBER_K sigmas, falling as 1 / |r| beyond
         root = np.sqrt(np.minimum((HUBER_K * scale) / np.maximum(size, 1e-300), 1.0))
@@ -679,14 +809,13 @@ def _pose_covariance(
     residual: np.ndarray,
     root: np.ndarray,
     inverse: np.ndarray,
-    tiles: np.ndarray,
-    total: int,
-    held: int,
+    order: np.ndarray,
+    starts: np.ndarray,
 ) -> np.ndarray:
-    """Covariance of the pose (the last 6 unknowns) from the residuals themselves, tile by
-    tile: the sandwich H^-1 (sum over tiles of g g^T) H^-1, g a tile's summed score
+    """Covariance of the pose (its unknowns are POSE_ROWS) from the residuals themselves,
+    tile by tile: the sandwich H^-1 (sum over tiles of g g^T) H^-1, g a tile's summed score
     J^T W r, of which only the pose's rows are formed (`rows` is J^T, unknowns x pixels;
-    `tiles` numbers each pixel's tile among `total`, `held` of them holding a pixel).
+    `order` puts the pixels tile by tile, each tile from its entry in `starts`).
 
     The textbook sigma^2 H^-1 holds for independent pixels. Neighbours are not: blur,
     demosaicing and JPEG correlate their noise, and the model's own error (print texture,
@@ -694,8 +823,9 @@ def _pose_covariance(
     tiles are close to independent, so the spread of the tiles' scores measures what the
     pose really scatters by, model error included, with no factor tuned to one camera.
     """
-    pull = (inverse[-6:] @ rows) * (root * root * residual)  # each pixel's pull on the pose
-    scores = np.stack([np.bincount(tiles, row, total) for row in pull])
+    pull = (inverse[POSE_ROWS] @ rows) * (root * root * residual)  # each pixel's pull on the pose
+    scores = np.add.reduceat(pull[:, order], starts, axis=1)
+    held = len(starts)
     return scores @ scores.T * (held / max(held - 1, 1))
 
 

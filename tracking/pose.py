@@ -122,6 +122,7 @@ class PoseEstimator:
         # A 3 x 3 board has 4 corners, all needed; its edges (the dense fit) carry the pose.
         self.min_corners = min(self.settings.min_corners, len(self.object_corners))
         self.nominal = variant.camera_T_tag_rest
+        self._nominal_inverse = invert(self.nominal)
         self.last: np.ndarray | None = None  # the last valid pose, the seed of the search
         self.frames_since_valid = 0
         self.last_corners = 0
@@ -131,6 +132,10 @@ class PoseEstimator:
         self._blur_running: float | None = None  # running mean of the blur the fits saw
         self._quadrant_sign = _quadrant_signs(variant)
         self._probe_offsets = _probe_offsets(variant.board)
+        # each corner, then its quadrant probes (corners, 9, 3 mm): one projection a frame
+        probes = self.object_corners[:, None, :2] + self._probe_offsets
+        probes = np.concatenate([self.object_corners[:, None, :2], probes], axis=1)
+        self._corner_probes = np.concatenate([probes, np.zeros(probes.shape[:2] + (1,))], axis=2)
         self._marker_corners = np.array(self.board.getObjPoints(), dtype=float)  # (n, 4, 3)
         self._marker_index = {int(i): k for k, i in enumerate(self.board.getIds().ravel())}
         self._dense = (
@@ -295,12 +300,14 @@ class PoseEstimator:
     def _track_corners(self, gray: np.ndarray, camera_T_tag: np.ndarray) -> _Corners:
         """Corners predicted from the last pose, refined, kept if their quadrants look right."""
         spec = self.variant.board
-        predicted = project(self.camera, camera_T_tag, self.object_corners)
+        projected = project(self.camera, camera_T_tag, self._corner_probes.reshape(-1, 3))
+        projected = projected.reshape(self._corner_probes.shape[:2] + (2,))
+        predicted = projected[:, 0]
         height, width = gray.shape
         # The window must stay inside the white strip between a corner and the next marker.
         px_per_mm = self._mm_to_px(predicted)
         margin_px = px_per_mm * (spec.square_mm - spec.marker_mm) / 2.0
-        window = int(np.clip(0.8 * margin_px, 2, 10))
+        window = int(min(max(0.8 * margin_px, 2), 10))
         square_px = px_per_mm * spec.square_mm
         inside = np.all(
             (predicted > window + 1) & (predicted < [width - window - 2, height - window - 2]), 1
@@ -313,29 +320,26 @@ class PoseEstimator:
             SUBPIX_CRITERIA,
         ).reshape(-1, 2).astype(float)  # fmt: skip
         moved = np.linalg.norm(refined - predicted[ids], axis=1) < 0.25 * square_px
-        ok = moved & self._quadrants_match(gray, ids, refined, camera_T_tag)
+        ok = moved & self._quadrants_match(gray, ids, refined, projected[ids])
         return _Corners(ids[ok], refined[ok], "track")
 
     def _mm_to_px(self, projected_corners: np.ndarray) -> float:
         """Typical image scale (px per mm) on the board, from neighbouring projected corners."""
         per_row = self.variant.board.squares_x - 1
         grid = projected_corners.reshape(-1, per_row, 2)
-        step = np.median(np.linalg.norm(np.diff(grid, axis=1), axis=2))
+        step = np.linalg.norm(np.diff(grid, axis=1), axis=2).mean()
         return float(step / self.variant.board.square_mm)
 
     def _quadrants_match(
-        self, gray: np.ndarray, ids: np.ndarray, refined: np.ndarray, camera_T_tag: np.ndarray
+        self, gray: np.ndarray, ids: np.ndarray, refined: np.ndarray, projected: np.ndarray
     ) -> np.ndarray:
-        """True where the corner's four quadrants have the board's dark/light pattern.
+        """True where the corner's four quadrants have the board's dark/light pattern
+        (`projected`: the corners `ids` and their probes, `_corner_probes`, in the image).
 
         Each quadrant is probed in the white strip between the square's edge and its marker,
         so a marker's black border is never mistaken for a black square.
         """
-        offsets = self._probe_offsets
-        points = self.object_corners[ids][:, None, :2] + offsets
-        points = np.concatenate([points, np.zeros(points.shape[:2] + (1,))], axis=2)
-        probes = project(self.camera, camera_T_tag, points.reshape(-1, 3)).reshape(len(ids), -1, 2)
-        probes += (refined - project(self.camera, camera_T_tag, self.object_corners[ids]))[:, None]
+        probes = projected[:, 1:] + (refined - projected[:, 0])[:, None]
         samples = _bilinear(gray, probes.reshape(-1, 2)).reshape(len(ids), 2, 4).mean(axis=1)
         # Quadrants (+,+) and (-,-) share a colour, (+,-) and (-,+) the other one; an occluder
         # or glare on one quadrant breaks that pairing even when it keeps the contrast.
@@ -603,7 +607,7 @@ class PoseEstimator:
         return _transform(rvec, tvec)
 
     def _near_nominal(self, camera_T_tag: np.ndarray) -> bool:
-        offset = invert(self.nominal) @ camera_T_tag
+        offset = self._nominal_inverse @ camera_T_tag
         return bool(
             np.linalg.norm(offset[:3, 3]) <= self.settings.max_deviation_mm
             and rotation_angle_deg(offset[:3, :3]) <= self.settings.max_deviation_deg
