@@ -133,8 +133,7 @@ class PoseEstimator:
         self._quadrant_sign = _quadrant_signs(variant)
         self._probe_offsets = _probe_offsets(variant.board)
         # each corner, then its quadrant probes (corners, 9, 3 mm): one projection a frame
-        probes = self.object_corners[:, None, :2] + self._probe_offsets
-        probes = np.concatenate([self.object_corners[:, None, :2], probes], axis=1)
+        probes = self.object_corners[:, None, :2] + np.vstack([np.zeros(2), self._probe_offsets])
         self._corner_probes = np.concatenate([probes, np.zeros(probes.shape[:2] + (1,))], axis=2)
         self._marker_corners = np.array(self.board.getObjPoints(), dtype=float)  # (n, 4, 3)
         self._marker_index = {int(i): k for k, i in enumerate(self.board.getIds().ravel())}
